@@ -1,0 +1,5 @@
+import sys
+
+from tactilemake.cli import main
+
+sys.exit(main())

@@ -1,0 +1,138 @@
+"""Spec + recipes -> doit tasks. Nothing runs while planning.
+
+One task per stage instance: a stage that two outputs of a spec share (same
+parameters, same upstream) is planned once. A task's up-to-date check hashes only
+the spec values and parameters that stage reads, plus its upstream configuration.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from typing import Any
+
+from tactilemake.build import paths
+from tactilemake.build.job import Job, digest
+from tactilemake.build.registry import STAGES
+from tactilemake.errors import InputError, SpecError, TactileError
+from tactilemake.recipes import RecipeSet
+from tactilemake.spec.model import SpecFile
+
+#: Bump a stage's number when its output changes for the same inputs.
+STAGE_VERSIONS = {"areas": 1, "heights": 1, "layers": 1, "layer-svgs": 1, "preview": 1, "manifest": 1}
+
+
+@dataclass(frozen=True)
+class PlannedTask:
+    name: str
+    job: Job
+    file_dep: tuple[str, ...]
+    targets: tuple[str, ...]
+    upstream: tuple[str, ...]  # task names
+    doc: str
+
+
+def plan_spec(spec: SpecFile, recipes: RecipeSet) -> list[PlannedTask]:
+    """The tasks that build every output of ``spec``, upstream first."""
+    project = spec.project
+    by_config: dict[str, PlannedTask] = {}
+    names: set[str] = set()
+    tasks: list[PlannedTask] = []
+    for output in spec.model.outputs:
+        recipe = recipes.recipes[output.kind]
+        params = output.params()
+        chain: dict[str, PlannedTask] = {}  # stage -> task, within this output
+        for step in recipe.stages:
+            info = STAGES[step.stage]
+            stage_params = {k: params[k] for k in info.params}
+            values = info.spec_values(spec)
+            files = tuple(info.spec_files(spec))
+            upstream = [chain[s] for s in info.reads]
+            config = {
+                "stage": info.name,
+                "version": STAGE_VERSIONS[info.name],
+                "format": step.format,
+                "params": stage_params,
+                "values": values,
+                "files": [str(p) for p in files],
+                "upstream": [t.job.config_key for t in upstream],
+                "output": output.folder if info.writer else None,
+            }
+            key = digest(config)
+            if key in by_config:
+                chain[step.stage] = by_config[key]
+                continue
+            name = f"{spec.name}:{info.name}"
+            variant = None
+            if name in names:
+                variant = output.folder
+                name = f"{name}@{variant}"
+            names.add(name)
+            folder = (
+                paths.output_dir(project, spec.name, output.folder)
+                if info.writer
+                else paths.cache_dir(project, spec.name, info.name, variant)
+            )
+            job = Job(
+                task=name,
+                stage=info.name,
+                spec=spec.name,
+                spec_file=spec.shown,
+                lines=spec.lines,
+                params=stage_params,
+                values=values,
+                files=files,
+                inputs={t.job.stage: t.job.out for t in upstream},
+                out=str(folder),
+                config_key=key,
+            )
+            upstream_files = [f for t in upstream for f in t.targets if not f.endswith("/")]
+            task = PlannedTask(
+                name=name,
+                job=job,
+                file_dep=files + tuple(upstream_files),
+                targets=tuple(str(folder / t) + ("/" if t.endswith("/") else "") for t in info.targets),
+                upstream=tuple(t.name for t in upstream),
+                doc=info.doc,
+            )
+            by_config[key] = chain[step.stage] = task
+            tasks.append(task)
+    return tasks
+
+
+def run_job(job: Job) -> Any:
+    """doit action: run one stage; a user error becomes a clean task failure."""
+    from doit.exceptions import TaskFailed
+
+    module, func = STAGES[job.stage].action.split(":")
+    try:
+        getattr(importlib.import_module(module), func)(job)
+    except InputError as exc:
+        return TaskFailed(str(SpecError(job.spec_file, [(job_line(job, exc.field), exc.field, exc.message)])))
+    except TactileError as exc:
+        return TaskFailed(f"{job.task}: {exc}")
+    return None
+
+
+def job_line(job: Job, field: str) -> int | None:
+    while field:
+        if field in job.lines:
+            return job.lines[field]
+        cut = max(field.rfind("."), field.rfind("["))
+        field = field[:cut] if cut > 0 else ""
+    return None
+
+
+def to_doit(task: PlannedTask) -> dict[str, Any]:
+    """The doit task dict for a planned task."""
+    from doit.tools import config_changed
+
+    return {
+        "basename": task.name,
+        "actions": [(run_job, [task.job])],
+        "file_dep": list(task.file_dep),
+        "targets": [t.rstrip("/") for t in task.targets],
+        "uptodate": [config_changed(task.job.config_key)],
+        "doc": task.doc,
+        "verbosity": 0,
+    }

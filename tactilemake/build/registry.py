@@ -1,0 +1,131 @@
+"""The registered stages: what each reads, which parameters it takes, what it writes.
+
+A recipe names stages from here; nothing else can run. Importing this module is
+cheap: an action is named by ``module:function`` and imported only when it runs.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from tactilemake.spec.model import SpecFile
+
+ParamType = type[float] | type[int] | type[bool] | type[str]
+
+
+@dataclass(frozen=True)
+class StageInfo:
+    """One stage as the planner sees it."""
+
+    name: str
+    action: str  # "module:function", called with a Job
+    doc: str
+    params: dict[str, ParamType] = field(default_factory=dict)
+    reads: tuple[str, ...] = ()  # upstream stages whose folders it reads
+    #: The spec values the stage depends on; only these enter its up-to-date hash.
+    spec_values: Callable[[SpecFile], Any] = lambda spec: None
+    #: Input files from the spec (absolute paths); doit tracks their content.
+    spec_files: Callable[[SpecFile], list[str]] = lambda spec: []
+    #: Files the stage writes in its folder; a name ending in "/" is a folder.
+    targets: tuple[str, ...] = ()
+    formats: tuple[str, ...] = ()
+    #: Writers put fabrication files in the output's folder; others in the build cache.
+    writer: bool = False
+
+
+def _edge_values(spec: SpecFile) -> dict[str, Any]:
+    m = spec.model
+    return {
+        "edges": m.source.edges,
+        "width_mm": m.width_mm,
+        "pixel_mm": m.pixel_mm,
+        "seeds": {name: list(area.seed) for name, area in m.areas.items()},
+    }
+
+
+def _height_values(spec: SpecFile) -> dict[str, Any]:
+    m = spec.model
+    return {
+        "floors": {name: area.min_layer for name, area in m.areas.items()},
+        "relations": [str(r) for _, r in spec.relations],
+    }
+
+
+def _title_values(spec: SpecFile) -> dict[str, Any]:
+    m = spec.model
+    return {"name": m.name, "title": m.title, "artist": m.artist, "year": m.year}
+
+
+STAGES: dict[str, StageInfo] = {
+    s.name: s
+    for s in [
+        StageInfo(
+            "areas",
+            "tactilemake.build.actions:areas",
+            "edge image -> labelled areas (4-connected interiors), borders filled",
+            params={"merge_below_mm2": float},
+            spec_values=_edge_values,
+            spec_files=lambda spec: [str(spec.resolve(spec.model.source.edges))],
+            targets=("labels.npy", "areas.json"),
+        ),
+        StageInfo(
+            "heights",
+            "tactilemake.build.actions:heights",
+            "depth relations -> integer layer per area",
+            spec_values=_height_values,
+            targets=("heights.json",),
+        ),
+        StageInfo(
+            "layers",
+            "tactilemake.build.actions:layers",
+            "areas + heights -> one cut outline set per layer, in mm",
+            params={"simplify_mm": float, "label_mm": float},
+            reads=("areas", "heights"),
+            targets=("layers.json",),
+        ),
+        StageInfo(
+            "layer-svgs",
+            "tactilemake.build.actions:layer_svgs",
+            "one SVG per layer at true mm scale: red hairline cuts, blue engraving",
+            params={"cut_stroke_mm": float, "engrave_stroke_mm": float},
+            reads=("layers",),
+            spec_values=_title_values,
+            targets=("layers/",),
+            formats=("svg",),
+            writer=True,
+        ),
+        StageInfo(
+            "preview",
+            "tactilemake.build.actions:preview",
+            "height map preview PNG, one grey level per layer",
+            params={"preview_px": int},
+            reads=("areas", "heights"),
+            spec_values=lambda spec: {"name": spec.model.name},
+            targets=("preview.png",),
+            formats=("png",),
+            writer=True,
+        ),
+        StageInfo(
+            "manifest",
+            "tactilemake.build.actions:manifest",
+            "manifest.json: layers, areas per layer, pieces, sheet size",
+            params={"layer_mm": float, "sheet_width_mm": float, "sheet_height_mm": float},
+            reads=("layers", "heights"),
+            spec_values=_title_values,
+            targets=("manifest.json",),
+            formats=("json",),
+            writer=True,
+        ),
+    ]
+}
+
+
+def get_stage(name: str) -> StageInfo:
+    """The stage registered as ``name``; a KeyError names the known ones."""
+    try:
+        return STAGES[name]
+    except KeyError:
+        raise KeyError(f"unknown stage {name!r} (known: {', '.join(sorted(STAGES))})") from None

@@ -1,0 +1,190 @@
+"""Run planned tasks with doit and report them: a line per task, a bar, a summary."""
+
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO, Any
+
+from tactilemake.build import paths
+from tactilemake.build.plan import PlannedTask, to_doit
+
+
+@dataclass
+class TaskReport:
+    name: str
+    status: str  # "run" | "up-to-date" | "failed"
+    seconds: float
+    message: str = ""
+
+
+@dataclass
+class BuildReport:
+    tasks: list[TaskReport] = field(default_factory=list)
+
+    def count(self, status: str) -> int:
+        return sum(1 for t in self.tasks if t.status == status)
+
+    @property
+    def ok(self) -> bool:
+        return self.count("failed") == 0
+
+    def summary(self) -> str:
+        return (
+            f"built {self.count('run')}, up to date {self.count('up-to-date')}, failed {self.count('failed')}"
+        )
+
+    def as_json(self) -> dict[str, Any]:
+        return {
+            "tasks": [
+                {"name": t.name, "status": t.status, "seconds": round(t.seconds, 3)} for t in self.tasks
+            ]
+        }
+
+
+class Reporter:
+    """doit reporter: records every task; prints each as it finishes."""
+
+    def __init__(self, stream: IO[str], total: int):
+        self.stream = stream
+        self.total = total
+        self.report = BuildReport()
+        self._start: dict[str, float] = {}
+        self._bar: Any = None
+        self._bar_task: Any = None
+
+    # doit calls these ------------------------------------------------------------------------------
+    def initialize(self, tasks, selected_tasks):
+        pass
+
+    def get_status(self, task):
+        pass
+
+    def execute_task(self, task):
+        self._start[task.name] = time.perf_counter()
+        if self._bar is None and self.stream.isatty():
+            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
+
+            self._bar = Progress(
+                TextColumn("building"),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TextColumn("{task.description}"),
+                transient=True,
+            )
+            self._bar.start()
+            self._bar_task = self._bar.add_task("", total=self.total, completed=len(self.report.tasks))
+        if self._bar is not None:
+            self._bar.update(self._bar_task, description=task.name)
+
+    def add_success(self, task):
+        self._done(task.name, "run")
+
+    def add_failure(self, task, fail):
+        from doit.exceptions import TaskFailed
+
+        message = fail.message if isinstance(fail, TaskFailed) else fail.get_msg()
+        self._done(task.name, "failed", message)
+
+    def skip_uptodate(self, task):
+        self.report.tasks.append(TaskReport(task.name, "up-to-date", 0.0))
+        self._advance()
+
+    def skip_ignore(self, task):
+        pass
+
+    def cleanup_error(self, exception):
+        self._print(f"cleanup error: {exception.get_msg()}")
+
+    def runtime_error(self, msg):
+        self._print(f"error: {msg}")
+
+    def teardown_task(self, task):
+        pass
+
+    def complete_run(self):
+        if self._bar is not None:
+            self._bar.stop()
+
+    # ---------------------------------------------------------------------------------------------
+    def _done(self, name: str, status: str, message: str = "") -> None:
+        seconds = time.perf_counter() - self._start.pop(name, time.perf_counter())
+        self.report.tasks.append(TaskReport(name, status, seconds, message))
+        word = "built " if status == "run" else "FAILED"
+        self._print(f"{word} {name} ({seconds:.2f} s)")
+        if message:
+            self._print(message.rstrip())
+        self._advance()
+
+    def _advance(self) -> None:
+        if self._bar is not None:
+            self._bar.update(self._bar_task, completed=len(self.report.tasks))
+
+    def _print(self, text: str) -> None:
+        if self._bar is not None:
+            self._bar.console.print(text, markup=False, highlight=False)
+        else:
+            self.stream.write(text + "\n")
+            self.stream.flush()
+
+
+def _loader(tasks: list[PlannedTask], project: Path, reporter: Reporter, jobs: int):
+    from doit.cmd_base import TaskLoader2
+    from doit.loader import generate_tasks
+
+    class Loader(TaskLoader2):
+        def load_doit_config(self):
+            return {
+                "dep_file": str(paths.state_file(project)),
+                "backend": "json",
+                "reporter": reporter,
+                "verbosity": 0,
+                "num_process": jobs if jobs > 1 else 0,
+                "par_type": "process",
+                "check_file_uptodate": "md5",
+            }
+
+        def load_tasks(self, cmd, pos_args):
+            out = []
+            for task in tasks:
+                out.extend(generate_tasks(task.name, to_doit(task)))
+            return out
+
+    return Loader()
+
+
+def run_tasks(
+    tasks: list[PlannedTask], project: Path, *, jobs: int = 1, stream: IO[str] | None = None
+) -> BuildReport:
+    """Bring every task up to date; return what happened to each."""
+    from doit.doit_cmd import DoitMain
+
+    stream = stream or sys.stderr
+    paths.out_root(project).mkdir(parents=True, exist_ok=True)
+    reporter = Reporter(stream, len(tasks))
+    if tasks:
+        DoitMain(_loader(tasks, project, reporter, jobs)).run(["run"])
+    # Tasks doit never reached (upstream failed) count as failed too.
+    seen = {t.name for t in reporter.report.tasks}
+    for task in tasks:
+        if task.name not in seen:
+            reporter.report.tasks.append(
+                TaskReport(task.name, "failed", 0.0, "not run: an upstream task failed")
+            )
+    return reporter.report
+
+
+def forget(tasks: list[PlannedTask], project: Path) -> None:
+    """Drop the tasks' records from doit's state, so their next build runs them."""
+    from doit.doit_cmd import DoitMain
+
+    if not tasks or not paths.state_file(project).exists():
+        return
+    reporter = Reporter(sys.stderr, 0)
+    import contextlib
+    import io
+
+    with contextlib.redirect_stdout(io.StringIO()):
+        DoitMain(_loader(tasks, project, reporter, 1)).run(["forget", *[t.name for t in tasks]])

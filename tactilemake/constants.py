@@ -1,0 +1,21 @@
+"""Conventions shared by the whole package: units, limits, file names."""
+
+from __future__ import annotations
+
+import logging
+
+#: All lengths are millimetres; images are indexed (row, col).
+MM_PER_INCH = 25.4
+#: SVG CSS pixels per inch, used when an SVG gives sizes in px.
+SVG_PX_PER_INCH = 96.0
+
+#: Largest edge image accepted, in pixels (rows * cols). 12000 x 10000 at 0.2 mm/pixel is a
+#: 2.4 m x 2 m exhibit; larger inputs are almost always a wrong `pixel_mm`.
+MAX_IMAGE_PIXELS = 120_000_000
+
+#: Folder, under the project directory, that receives all build products.
+OUT_DIR = "out"
+#: Folder, under the project directory, holding a museum's own recipes.
+RECIPES_DIR = "recipes"
+
+log = logging.getLogger("tactilemake")

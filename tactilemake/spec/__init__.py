@@ -1,0 +1,1 @@
+"""Specs: one YAML file per exhibit, validated once where it is read."""

@@ -1,0 +1,129 @@
+"""The spec language as frozen pydantic models (see docs/spec.md)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any, Literal, Union
+
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Discriminator,
+    Field,
+    PositiveFloat,
+    Tag,
+    model_validator,
+)
+
+from tactilemake.spec.relations import NAME, Relation
+
+AreaName = Annotated[str, Field(pattern=rf"^{NAME}$")]
+
+
+class Frozen(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class Area(Frozen):
+    """A named area: the 4-connected interior that holds its seed point."""
+
+    seed: tuple[float, float]  # (x, y) in the edge drawing's own units
+    min_layer: int = Field(0, ge=0)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _short_form(cls, data: Any) -> Any:
+        return {"seed": data} if isinstance(data, list | tuple) else data
+
+
+class EdgeSource(Frozen):
+    """An edge drawing (PNG: black borders on white; SVG: stroked paths) and the painting."""
+
+    edges: str
+    image: str | None = None
+
+
+def source_kind(data: Any) -> str | None:
+    """Tell source kinds apart by their main key."""
+    if isinstance(data, dict):
+        for key in SOURCE_KINDS:
+            if key in data:
+                return key
+    elif isinstance(data, BaseModel):
+        return type(data).__name__
+    return None
+
+
+SOURCE_KINDS = {"edges": EdgeSource}
+Source = Annotated[
+    Union[tuple(Annotated[m, Tag(k)] for k, m in SOURCE_KINDS.items())],  # noqa: UP007
+    Discriminator(
+        source_kind,
+        custom_error_type="source_kind",
+        custom_error_message="source needs one of: " + ", ".join(SOURCE_KINDS),
+    ),
+]
+
+
+class OutputBase(Frozen):
+    """One output wanted from a spec: a recipe (``kind``) and overrides of its parameters.
+
+    Subclasses are made per recipe, with one field per recipe parameter.
+    """
+
+    kind: str
+    name: str | None = Field(None, pattern=r"^[a-z0-9][a-z0-9_-]*$")
+
+    @property
+    def folder(self) -> str:
+        return self.name or self.kind
+
+    def params(self) -> dict[str, Any]:
+        return self.model_dump(exclude={"kind", "name"})
+
+
+class SpecBase(Frozen):
+    """Fields common to every spec; ``outputs`` is added per recipe set."""
+
+    name: str = Field(pattern=r"^[a-z0-9][a-z0-9_-]*$")
+    title: str
+    artist: str | None = None
+    year: int | str | None = None
+    source: Source
+    width_mm: PositiveFloat | None = None
+    pixel_mm: PositiveFloat | None = None
+    areas: dict[AreaName, Area] = Field(min_length=1)
+    depth: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class SpecFile:
+    """A validated spec and where it came from."""
+
+    model: Any  # a SpecBase subclass instance with ``outputs``
+    path: Path  # absolute
+    shown: str  # as printed in messages, relative to the project
+    project: Path  # absolute project directory
+    lines: dict[str, int]  # "depth[3]" -> line
+    relations: tuple[tuple[int, Relation], ...]  # (index in depth, relation)
+
+    @property
+    def name(self) -> str:
+        return self.model.name
+
+    def resolve(self, rel: str) -> Path:
+        """A path written in the spec, as an absolute path."""
+        return (self.path.parent / rel).resolve()
+
+    def line(self, field: str) -> int | None:
+        """Line of ``field`` or of the nearest enclosing field."""
+        while field:
+            if field in self.lines:
+                return self.lines[field]
+            cut = max(field.rfind("."), field.rfind("["))
+            field = field[:cut] if cut > 0 else ""
+        return None
+
+
+SourceKind = Literal["edges"]

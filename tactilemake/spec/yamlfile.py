@@ -1,0 +1,79 @@
+"""Read YAML safely and remember the line of every key and list item."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from tactilemake.errors import SpecError
+
+Loc = tuple[str | int, ...]
+
+
+@dataclass(frozen=True)
+class YamlDoc:
+    """A parsed YAML document and the 1-based line of each location in it."""
+
+    path: str
+    data: Any
+    lines: dict[Loc, int] = field(default_factory=dict)
+
+    def line(self, loc: Loc) -> int | None:
+        """The line of ``loc`` or of its nearest enclosing location."""
+        loc = tuple(loc)
+        while loc:
+            if loc in self.lines:
+                return self.lines[loc]
+            loc = loc[:-1]
+        return self.lines.get((), None)
+
+
+def format_loc(loc: Loc) -> str:
+    """``('depth', 3)`` -> ``depth[3]``; ``('areas', 'sky')`` -> ``areas.sky``."""
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += f".{part}" if out else str(part)
+    return out
+
+
+def _record(node: yaml.Node, loc: Loc, lines: dict[Loc, int]) -> None:
+    if isinstance(node, yaml.MappingNode):
+        for key, value in node.value:
+            child = (*loc, key.value)
+            lines[child] = key.start_mark.line + 1
+            _record(value, child, lines)
+    elif isinstance(node, yaml.SequenceNode):
+        for i, item in enumerate(node.value):
+            lines[(*loc, i)] = item.start_mark.line + 1
+            _record(item, (*loc, i), lines)
+
+
+def read_yaml(path: Path, shown: str) -> YamlDoc:
+    """Parse ``path``; errors name ``shown`` (the path as the user typed it)."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise SpecError(shown, [(None, "", "file not found")]) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SpecError(shown, [(None, "", f"cannot read the file ({exc})")]) from None
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        data = yaml.safe_load(text)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark
+        line = mark.line + 1 if mark else None
+        problem = exc.problem or "invalid YAML"
+        raise SpecError(shown, [(line, "", f"invalid YAML: {problem}")]) from None
+    except yaml.YAMLError as exc:
+        raise SpecError(shown, [(None, "", f"invalid YAML: {exc}")]) from None
+    lines: dict[Loc, int] = {(): 1}
+    if node is not None:
+        lines[()] = node.start_mark.line + 1
+        _record(node, (), lines)
+    return YamlDoc(shown, data, lines)

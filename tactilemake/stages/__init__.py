@@ -1,0 +1,1 @@
+"""Pure stage functions: arrays in, arrays out; no paths, no specs, no doit."""
