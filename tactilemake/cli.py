@@ -53,7 +53,8 @@ def _spec_paths(project: Path, targets: list[str]) -> list[Path]:
     found: list[Path] = []
     for target in targets or [DEFAULT_TARGET]:
         path = Path(target)
-        path = path if path.is_absolute() else Path.cwd() / path
+        # Like make -C and git -C: relative targets are relative to the project directory.
+        path = path if path.is_absolute() else project / path
         if path.is_dir():
             found.extend(sorted(p for p in path.rglob("*.yaml") if p.is_file()))
         elif path.is_file():

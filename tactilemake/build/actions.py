@@ -7,9 +7,46 @@ failures by :func:`tactilemake.build.plan.run_job`.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from tactilemake.build.job import Job, file_digest
+from tactilemake.errors import InputError, StageError
 from tactilemake.io.atomic import read_json, read_npy, write_bytes, write_json, write_npy, write_text
+
+
+class AreaTable:
+    """What the areas stage found, as read back by later stages."""
+
+    def __init__(self, folder: Path):
+        self.meta: dict[str, Any] = read_json(folder / "areas.json")
+        self.folder = folder
+        self.names: list[str] = [a["name"] for a in self.meta["labels"]]  # label k -> names[k - 1]
+
+    @property
+    def key(self) -> str:
+        return self.meta["key"]
+
+    @property
+    def pixel_mm(self) -> float:
+        return self.meta["pixel_mm"]
+
+    def labels(self):
+        return read_npy(self.folder / "labels.npy")
+
+    def arrays(self):
+        """(is_bend, group) per label, index 0 unused."""
+        import numpy as np
+
+        is_bend = np.array([False] + [a["bend"] for a in self.meta["labels"]], dtype=bool)
+        group = np.array([0] + [a["group"] for a in self.meta["labels"]], dtype=np.int32)
+        return is_bend, group
+
+    def height_table(self, solved: dict[str, int]):
+        """Height per label: named areas from the solve, unnamed ones on 0 (or offset 0)."""
+        import numpy as np
+
+        return np.array([0] + [solved.get(n, 0) for n in self.names], dtype=np.int32)
+
 
 # -- areas --------------------------------------------------------------------------------------------
 
@@ -30,33 +67,38 @@ def areas(job: Job) -> None:
     }
     px_mm2 = drawing.pixel_mm**2
     result = label_areas(
-        drawing.border, seeds, merge_below_px=int(np.ceil(job.params["merge_below_mm2"] / px_mm2))
+        drawing.state,
+        seeds,
+        merge_below_px=int(np.ceil(job.params["merge_below_mm2"] / px_mm2)),
+        bend_names=v["bends"],
     )
     labels = result.labels
-    dtype = np.uint16 if labels.max() < 2**16 else np.int32
-    key = job.key(file_digests=[file_digest(path)])
+    n = len(result.names) + len(result.unnamed)
     rows, cols = labels.shape
-    counts = np.bincount(labels.ravel(), minlength=len(result.names) + len(result.unnamed) + 1)
-    write_npy(job.out_dir / "labels.npy", labels.astype(dtype))
+    counts = np.bincount(labels.ravel(), minlength=n + 1)
+    where = {lab: (r, c) for lab, r, c in result.unnamed}
+    table = []
+    for k in range(1, n + 1):
+        entry: dict[str, Any] = {
+            "name": result.names[k - 1] if k <= len(result.names) else f"unnamed-{k}",
+            "bend": bool(result.bend[k]),
+            "group": int(result.group[k]),
+            "area_mm2": round(float(counts[k]) * px_mm2, 2),
+        }
+        if k in where:
+            r, c = where[k]
+            entry["at_mm"] = [round((c + 0.5) * drawing.pixel_mm, 2), round((r + 0.5) * drawing.pixel_mm, 2)]
+        table.append(entry)
+    write_npy(job.out_dir / "labels.npy", labels.astype(np.uint16 if n < 2**16 else np.int32))
     write_json(
         job.out_dir / "areas.json",
         {
-            "key": key,
+            "key": job.key(file_digests=[file_digest(path)]),
             "pixel_mm": drawing.pixel_mm,
             "shape": [rows, cols],
             "width_mm": cols * drawing.pixel_mm,
             "height_mm": rows * drawing.pixel_mm,
-            "names": list(result.names),
-            "area_mm2": {n: round(float(counts[i + 1]) * px_mm2, 2) for i, n in enumerate(result.names)},
-            "unnamed": [
-                {
-                    "label": lab,
-                    "x_mm": round((c + 0.5) * drawing.pixel_mm, 2),
-                    "y_mm": round((r + 0.5) * drawing.pixel_mm, 2),
-                    "area_mm2": round(float(counts[lab]) * px_mm2, 2),
-                }
-                for lab, r, c in result.unnamed
-            ],
+            "labels": table,
         },
     )
 
@@ -68,20 +110,53 @@ def heights(job: Job) -> None:
     from tactilemake.spec.relations import parse_relation
     from tactilemake.stages.heights import solve_heights
 
+    table = AreaTable(job.input_dir("areas"))
+    kind = {a["name"]: a["group"] if a["bend"] else 0 for a in table.meta["labels"]}
     v = job.values
-    relations = [r for text in v["relations"] for r in parse_relation(text)]
-    solved = solve_heights(list(v["floors"]), relations, floors=v["floors"])
-    write_json(job.out_dir / "heights.json", {"key": job.key(), "heights": solved})
+    relations = []
+    for index, text in v["relations"]:
+        for rel in parse_relation(text):
+            gt, gs = kind[rel.target], kind[rel.source]
+            if gt != gs:
+                field = f"depth[{index}]"
+                if gt and gs:
+                    raise InputError(field, f"relation '{text}' crosses bend groups: {rel.target!r} and "
+                                     f"{rel.source!r} lie in different bends; relate areas of one bend only")
+                bend, flat = (rel.target, rel.source) if gt else (rel.source, rel.target)
+                raise InputError(field, f"relation '{text}' joins bend area {bend!r} and flat area {flat!r}; "
+                                 "a bend takes its height from its neighbours, so relate flat areas to "
+                                 "flat areas and bend areas to areas of the same bend")
+            relations.append(rel)
+    floors = {n: f for n, f in v["floors"].items() if not kind[n]}
+    solved = solve_heights(list(v["floors"]), relations, floors=floors)
+    write_json(job.out_dir / "heights.json", {"key": job.key([table.key]), "heights": solved})
 
 
-def _height_table(areas_meta: dict, solved: dict[str, int]):
-    """Height per label: named areas from the solve, unnamed areas on layer 0."""
-    import numpy as np
+# -- relief -------------------------------------------------------------------------------------------
 
-    table = np.zeros(len(areas_meta["names"]) + len(areas_meta["unnamed"]) + 1, dtype=np.int32)
-    for i, name in enumerate(areas_meta["names"]):
-        table[i + 1] = solved[name]
-    return table
+
+def relief(job: Job) -> None:
+    from tactilemake.stages.bends import BendSetting, interpolate_bends
+
+    table = AreaTable(job.input_dir("areas"))
+    solved = read_json(job.input_dir("heights") / "heights.json")
+    is_bend, group = table.arrays()
+    settings: dict[int, BendSetting] = {}
+    origin: dict[int, str] = {}
+    for name, bend in job.values["bends"].items():
+        k = table.names.index(name) + 1
+        if not is_bend[k]:
+            continue
+        g, setting = int(group[k]), BendSetting(t=bend["t"], planar=bend["planar"])
+        if g in settings and settings[g] != setting:
+            raise InputError(f"areas.{name}", f"bend settings of {name!r} differ from those of {origin[g]!r}, "
+                             "which lies in the same bend; give them once")
+        settings[g], origin[g] = setting, name
+    heights = table.height_table(solved["heights"])
+    surface = interpolate_bends(table.labels(), heights, is_bend, group, settings=settings, names=table.names)
+    write_npy(job.out_dir / "relief.npy", surface)
+    write_json(job.out_dir / "relief.json", {"key": job.key([table.key, solved["key"]]),
+                                             "max_height": float(surface.max())})
 
 
 # -- layers -------------------------------------------------------------------------------------------
@@ -92,93 +167,117 @@ def _ring(ring) -> list[list[float]]:
 
 
 def layers(job: Job) -> None:
+    import numpy as np
+
+    from tactilemake.stages.assembly import EPS, plan_assembly
     from tactilemake.stages.layers import extract_layers
 
-    meta = read_json(job.input_dir("areas") / "areas.json")
+    table = AreaTable(job.input_dir("areas"))
     solved = read_json(job.input_dir("heights") / "heights.json")
-    labels = read_npy(job.input_dir("areas") / "labels.npy")
-    table = _height_table(meta, solved["heights"])
+    rel_meta = read_json(job.input_dir("relief") / "relief.json")
+    surface = read_npy(job.input_dir("relief") / "relief.npy")
+    labels = table.labels()
+    is_bend, group = table.arrays()
+    heights = table.height_table(solved["heights"])
     result = extract_layers(
-        labels,
-        table,
-        pixel_mm=meta["pixel_mm"],
-        simplify_mm=job.params["simplify_mm"],
-        label_mm=job.params["label_mm"],
+        labels, surface, heights, is_bend=is_bend, group=group, pixel_mm=table.pixel_mm,
+        simplify_mm=job.params["simplify_mm"], label_mm=job.params["label_mm"], names=table.names,
     )
-    names = ["(border)", *meta["names"], *[f"unnamed-{u['label']}" for u in meta["unnamed"]]]
-    write_json(
-        job.out_dir / "layers.json",
-        {
-            "key": job.key([meta["key"], solved["key"]]),
-            "width_mm": meta["width_mm"],
-            "height_mm": meta["height_mm"],
-            "layers": [
-                {
-                    "layer": layer.index,
-                    "pieces": [
-                        {
-                            "piece": p.number,
-                            "areas": [names[a] for a in p.areas],
-                            "area_mm2": round(p.area_mm2, 2),
-                            "label": None
-                            if p.label_xy is None
-                            else {
-                                "text": f"{layer.index}.{p.number}",
-                                "x_mm": round(float(p.label_xy[0]), 3),
-                                "y_mm": round(float(p.label_xy[1]), 3),
-                                "height_mm": round(p.label_mm, 2),
-                            },
-                            "outer": _ring(p.outer),
-                            "holes": [_ring(h) for h in p.holes],
-                        }
-                        for p in layer.pieces
-                    ],
-                }
-                for layer in result
-            ],
-        },
-    )
+    assembly = plan_assembly(result.pieces, result.stacks)
+    # Built-in verification: the stacked layers must give back the solved relief.
+    err = np.abs(result.top - (surface + 1))
+    bend_px = is_bend[labels]
+    flat_err = float(err[~bend_px].max()) if (~bend_px).any() else 0.0
+    bend_err = float(err[bend_px].max()) if bend_px.any() else 0.0
+    if flat_err > 0 or bend_err > 1 or assembly.max_overlap > EPS or assembly.max_gap >= 1:
+        raise StageError(job.task, f"re-stacking the layers does not reproduce the relief (flat error "
+                         f"{flat_err}, bend error {bend_err:.3f}, overlap {assembly.max_overlap:.3f}, "
+                         f"gap {assembly.max_gap:.3f} layers); this is a bug, please report it")
+    names = ["(border)", *table.names]
+    groups = [{"areas": [names[k] for k in g.labels], "base_layer": g.base,
+               "candidates": list(g.candidates)} for g in result.groups]
+    write_json(job.out_dir / "layers.json", {
+        "key": job.key([table.key, solved["key"], rel_meta["key"]]),
+        "width_mm": table.meta["width_mm"],
+        "height_mm": table.meta["height_mm"],
+        "bend_groups": groups,
+        "order": list(assembly.order),
+        "verify": {"flat_max_error_layers": flat_err, "bend_max_error_layers": round(bend_err, 6),
+                   "max_gap_layers": round(assembly.max_gap, 4),
+                   "max_overlap_layers": round(assembly.max_overlap, 6)},
+        "unnamed": [{"name": a["name"], "at_mm": a["at_mm"], "area_mm2": a["area_mm2"]}
+                    for a in table.meta["labels"] if "at_mm" in a],
+        "pieces": [
+            {
+                "id": p.id, "layer": p.layer, "role": p.role, "bent": p.bent,
+                "local_layers": [round(p.local_range[0], 3), round(p.local_range[1], 3)],
+                "supports": list(assembly.supports.get(p.id, ())),
+                "areas": [names[a] for a in p.areas],
+                "area_mm2": round(p.area_mm2, 2),
+                "label": None if p.label_xy is None else {
+                    "text": p.id, "x_mm": round(float(p.label_xy[0]), 3),
+                    "y_mm": round(float(p.label_xy[1]), 3), "height_mm": round(p.label_mm, 2)},
+                "outer": _ring(p.outer),
+                "holes": [_ring(h) for h in p.holes],
+                "slits": [_ring(s) for s in p.slits],
+            }
+            for p in result.pieces
+        ],
+    })
+
+
+def read_pieces(folder: Path) -> dict[str, Any]:
+    return read_json(folder / "layers.json")
+
+
+def sheet_names(pieces: list[dict]) -> list[tuple[int, str]]:
+    """(layer, role) of every layer sheet, in order."""
+    return sorted({(p["layer"], p["role"]) for p in pieces}, key=lambda lr: (lr[0], lr[1] != "main"))
+
+
+def layer_file(layer: int, role: str, suffix: str = ".svg") -> str:
+    return f"layer-{layer:02d}{'s' if role == 'support' else ''}{suffix}"
+
+
+def engraving(piece: dict) -> list[list[tuple[float, float]]]:
+    from tactilemake.io.strokefont import text_strokes
+
+    label = piece["label"]
+    if not label:
+        return []
+    return text_strokes(label["text"], (label["x_mm"], label["y_mm"]), label["height_mm"])
 
 
 # -- writers ------------------------------------------------------------------------------------------
 
 
-def layer_file(index: int) -> str:
-    return f"layer-{index:02d}.svg"
-
-
 def layer_svgs(job: Job) -> None:
     import numpy as np
 
-    from tactilemake.io.strokefont import text_strokes
     from tactilemake.io.svg import document, polyline_d, ring_d
 
-    data = read_json(job.input_dir("layers") / "layers.json")
+    data = read_pieces(job.input_dir("layers"))
     key = job.key([data["key"]])
     folder = job.out_dir / "layers"
     wanted = set()
-    title = job.values["title"]
-    for layer in data["layers"]:
+    for layer, role in sheet_names(data["pieces"]):
+        pieces = [p for p in data["pieces"] if p["layer"] == layer and p["role"] == role]
         cuts, engravings = [], []
-        for piece in layer["pieces"]:
+        for piece in pieces:
             # Inner cuts first: a piece cut free before its holes would shift on the bed.
+            cuts += [polyline_d(s) for s in piece["slits"]]
             cuts += [ring_d(np.asarray(h)) for h in piece["holes"]]
             cuts.append(ring_d(np.asarray(piece["outer"])))
-            label = piece["label"]
-            if label:
-                for stroke in text_strokes(label["text"], (label["x_mm"], label["y_mm"]), label["height_mm"]):
-                    engravings.append(polyline_d(stroke))
-        name = layer_file(layer["layer"])
+            engravings += [polyline_d(s) for s in engraving(piece)]
+        name = layer_file(layer, role)
         wanted.add(name)
+        what = "layer" if role == "main" else "support layer"
         svg = document(
-            width_mm=data["width_mm"],
-            height_mm=data["height_mm"],
-            title=f"{title}: layer {layer['layer']}",
-            metadata={**job.metadata(key), "layer": str(layer["layer"]), "pieces": str(len(layer["pieces"]))},
-            cuts=cuts,
-            engravings=engravings,
-            cut_stroke_mm=job.params["cut_stroke_mm"],
-            engrave_stroke_mm=job.params["engrave_stroke_mm"],
+            width_mm=data["width_mm"], height_mm=data["height_mm"],
+            title=f"{job.values['title']}: {what} {layer}",
+            metadata={**job.metadata(key), "layer": str(layer), "role": role, "pieces": str(len(pieces))},
+            cuts=cuts, engravings=engravings,
+            cut_stroke_mm=job.params["cut_stroke_mm"], engrave_stroke_mm=job.params["engrave_stroke_mm"],
         )
         write_text(folder / name, svg)
     for stale in folder.glob("layer-*.svg"):
@@ -192,72 +291,55 @@ def preview(job: Job) -> None:
 
     from tactilemake.io.png import png_bytes
 
-    meta = read_json(job.input_dir("areas") / "areas.json")
-    solved = read_json(job.input_dir("heights") / "heights.json")
-    labels = read_npy(job.input_dir("areas") / "labels.npy")
-    table = _height_table(meta, solved["heights"])
-    top = max(int(table.max()), 1)
+    meta = read_json(job.input_dir("relief") / "relief.json")
+    surface = read_npy(job.input_dir("relief") / "relief.npy")
+    top = max(float(surface.max()), 1.0)
     # Layer 0 dark grey, the top layer white: lighter is nearer, as in Reichinger's Fig. 1c.
-    greys = (40 + np.round(215 * table / top)).astype(np.uint8)
-    image = greys[labels]
+    image = (40 + np.round(215 * surface / top)).astype(np.uint8)
     longest = max(image.shape)
     if longest > job.params["preview_px"]:
         f = job.params["preview_px"] / longest
         size = (max(1, round(image.shape[1] * f)), max(1, round(image.shape[0] * f)))
         image = np.asarray(Image.fromarray(image).resize(size, Image.Resampling.NEAREST))
-    key = job.key([meta["key"], solved["key"]])
-    write_bytes(
-        job.out_dir / "preview.png",
-        png_bytes(
-            image,
-            {
-                "Title": f"{job.spec} height map",
-                "Software": "tactilemake",
-                **{f"tactilemake:{k}": v for k, v in job.metadata(key).items()},
-            },
-        ),
-    )
+    key = job.key([meta["key"]])
+    write_bytes(job.out_dir / "preview.png", png_bytes(image, {
+        "Title": f"{job.spec} height map",
+        "Software": "tactilemake",
+        **{f"tactilemake:{k}": v for k, v in job.metadata(key).items()},
+    }))
 
 
 def manifest(job: Job) -> None:
-    data = read_json(job.input_dir("layers") / "layers.json")
+    data = read_pieces(job.input_dir("layers"))
     solved = read_json(job.input_dir("heights") / "heights.json")["heights"]
     p = job.params
-    sheet = [p["sheet_width_mm"], p["sheet_height_mm"]]
-    size = [data["width_mm"], data["height_mm"]]
-    fits = (size[0] <= sheet[0] and size[1] <= sheet[1]) or (size[1] <= sheet[0] and size[0] <= sheet[1])
     layers_out = []
-    for layer in data["layers"]:
-        names = sorted({a for piece in layer["pieces"] for a in piece["areas"]})
-        layers_out.append(
-            {
-                "layer": layer["layer"],
-                "file": f"layers/{layer_file(layer['layer'])}",
-                "top_mm": round((layer["layer"] + 1) * p["layer_mm"], 3),
-                "pieces": len(layer["pieces"]),
-                "unlabelled_pieces": sum(1 for piece in layer["pieces"] if not piece["label"]),
-                "areas": names,
-            }
-        )
+    for layer, role in sheet_names(data["pieces"]):
+        pieces = [q for q in data["pieces"] if q["layer"] == layer and q["role"] == role]
+        layers_out.append({
+            "layer": layer, "role": role,
+            "file": f"layers/{layer_file(layer, role)}",
+            "top_mm": round((layer + 1) * p["layer_mm"], 3),
+            "pieces": len(pieces),
+            "bent_pieces": [q["id"] for q in pieces if q["bent"]],
+            "unlabelled_pieces": [q["id"] for q in pieces if not q["label"]],
+            "areas": sorted({a for q in pieces for a in q["areas"]}),
+        })
     v = job.values
-    write_json(
-        job.out_dir / "manifest.json",
-        {
-            "spec": job.spec,
-            "title": v["title"],
-            "artist": v["artist"],
-            "year": v["year"],
-            "kind": "layered-depth-diagram",
-            "generator": job.metadata("")["generator"],
-            "inputs_sha256": job.key([data["key"]]),
-            "size_mm": size,
-            "layer_mm": p["layer_mm"],
-            "total_height_mm": round(len(data["layers"]) * p["layer_mm"], 3),
-            "sheet_mm": sheet,
-            "fits_one_sheet_per_layer": fits,
-            "sheets": len(data["layers"]) if fits else None,
-            "pieces": sum(item["pieces"] for item in layers_out),
-            "heights": solved,
-            "layers": layers_out,
-        },
-    )
+    levels = {q["layer"] for q in data["pieces"]}
+    write_json(job.out_dir / "manifest.json", {
+        "spec": job.spec, "title": v["title"], "artist": v["artist"], "year": v["year"],
+        "kind": "layered-depth-diagram",
+        "generator": job.metadata("")["generator"],
+        "inputs_sha256": job.key([data["key"]]),
+        "size_mm": [data["width_mm"], data["height_mm"]],
+        "layer_mm": p["layer_mm"],
+        "total_height_mm": round(len(levels) * p["layer_mm"], 3),
+        "pieces": len(data["pieces"]),
+        "heights": solved,
+        "bend_groups": data["bend_groups"],
+        "unnamed_areas": data["unnamed"],
+        "verify": data["verify"],
+        "gluing_order": data["order"],
+        "layers": layers_out,
+    })

@@ -7,7 +7,9 @@ the spec values and parameters that stage reads, plus its upstream configuration
 
 from __future__ import annotations
 
+import glob
 import importlib
+import os
 from dataclasses import dataclass
 from typing import Any
 
@@ -19,7 +21,9 @@ from tactilemake.recipes import RecipeSet
 from tactilemake.spec.model import SpecFile
 
 #: Bump a stage's number when its output changes for the same inputs.
-STAGE_VERSIONS = {"areas": 1, "heights": 1, "layers": 1, "layer-svgs": 1, "preview": 1, "manifest": 1}
+STAGE_VERSIONS = {
+    "areas": 2, "heights": 2, "relief": 1, "layers": 2, "layer-svgs": 2, "preview": 2, "manifest": 2,
+}
 
 
 @dataclass(frozen=True)
@@ -54,7 +58,8 @@ def plan_spec(spec: SpecFile, recipes: RecipeSet) -> list[PlannedTask]:
                 "format": step.format,
                 "params": stage_params,
                 "values": values,
-                "files": [str(p) for p in files],
+                # Project-relative, so a moved or cloned project keeps its keys (contents are hashed).
+                "files": [os.path.relpath(p, project) for p in files],
                 "upstream": [t.job.config_key for t in upstream],
                 "output": output.folder if info.writer else None,
             }
@@ -111,7 +116,21 @@ def run_job(job: Job) -> Any:
         return TaskFailed(str(SpecError(job.spec_file, [(job_line(job, exc.field), exc.field, exc.message)])))
     except TactileError as exc:
         return TaskFailed(f"{job.task}: {exc}")
-    return None
+    # doit only checks that a folder target exists; record the files written into it, so
+    # deleting one (say layers/layer-03.svg) makes the task run again (see _written_exist).
+    written = sorted(
+        os.path.relpath(f, job.out)
+        for t in STAGES[job.stage].targets
+        if t.endswith("/")
+        for f in glob.glob(os.path.join(job.out, t, "**", "*"), recursive=True)
+        if os.path.isfile(f)
+    )
+    return {"written": written} if written else None
+
+
+def _written_exist(task: Any, values: dict[str, Any], out: str) -> bool:
+    """doit uptodate check: every file the task last wrote into its folder targets is there."""
+    return all(os.path.isfile(os.path.join(out, f)) for f in values.get("written", ()))
 
 
 def job_line(job: Job, field: str) -> int | None:
@@ -132,7 +151,7 @@ def to_doit(task: PlannedTask) -> dict[str, Any]:
         "actions": [(run_job, [task.job])],
         "file_dep": list(task.file_dep),
         "targets": [t.rstrip("/") for t in task.targets],
-        "uptodate": [config_changed(task.job.config_key)],
+        "uptodate": [config_changed(task.job.config_key), (_written_exist, [task.job.out])],
         "doc": task.doc,
         "verbosity": 0,
     }

@@ -43,6 +43,7 @@ def _edge_values(spec: SpecFile) -> dict[str, Any]:
         "width_mm": m.width_mm,
         "pixel_mm": m.pixel_mm,
         "seeds": {name: list(area.seed) for name, area in m.areas.items()},
+        "bends": sorted(name for name, area in m.areas.items() if area.bend is not None),
     }
 
 
@@ -50,7 +51,17 @@ def _height_values(spec: SpecFile) -> dict[str, Any]:
     m = spec.model
     return {
         "floors": {name: area.min_layer for name, area in m.areas.items()},
-        "relations": [str(r) for _, r in spec.relations],
+        "relations": [[i, text] for i, text in enumerate(m.depth)],
+    }
+
+
+def _bend_values(spec: SpecFile) -> dict[str, Any]:
+    return {
+        "bends": {
+            name: {"t": area.bend.t, "planar": area.bend.planar}
+            for name, area in spec.model.areas.items()
+            if area.bend is not None
+        }
     }
 
 
@@ -74,16 +85,25 @@ STAGES: dict[str, StageInfo] = {
         StageInfo(
             "heights",
             "tactilemake.build.actions:heights",
-            "depth relations -> integer layer per area",
+            "depth relations -> integer layer per flat area, relative layer per bend area",
+            reads=("areas",),
             spec_values=_height_values,
             targets=("heights.json",),
         ),
         StageInfo(
+            "relief",
+            "tactilemake.build.actions:relief",
+            "heights + bends -> height map, bends interpolated inside each bend",
+            reads=("areas", "heights"),
+            spec_values=_bend_values,
+            targets=("relief.npy", "relief.json"),
+        ),
+        StageInfo(
             "layers",
             "tactilemake.build.actions:layers",
-            "areas + heights -> one cut outline set per layer, in mm",
+            "height map -> main and support layers, cut outlines in mm, gluing order",
             params={"simplify_mm": float, "label_mm": float},
-            reads=("areas", "heights"),
+            reads=("areas", "heights", "relief"),
             targets=("layers.json",),
         ),
         StageInfo(
@@ -102,7 +122,7 @@ STAGES: dict[str, StageInfo] = {
             "tactilemake.build.actions:preview",
             "height map preview PNG, one grey level per layer",
             params={"preview_px": int},
-            reads=("areas", "heights"),
+            reads=("relief",),
             spec_values=lambda spec: {"name": spec.model.name},
             targets=("preview.png",),
             formats=("png",),

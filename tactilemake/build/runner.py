@@ -155,6 +155,20 @@ def _loader(tasks: list[PlannedTask], project: Path, reporter: Reporter, jobs: i
     return Loader()
 
 
+def _drop_damaged_state(project: Path, reporter: Reporter) -> None:
+    """doit writes its state file in place: a build killed then leaves it truncated, and doit
+    would fail every later build. Forget it instead; every task reruns to the same bytes."""
+    import json
+
+    state = paths.state_file(project)
+    try:
+        if state.exists():
+            json.loads(state.read_text(encoding="utf-8"))
+    except ValueError:
+        state.unlink()
+        reporter._print(f"{state.relative_to(project)} was damaged (an interrupted build?); rebuilding all")
+
+
 def run_tasks(
     tasks: list[PlannedTask], project: Path, *, jobs: int = 1, stream: IO[str] | None = None
 ) -> BuildReport:
@@ -164,6 +178,7 @@ def run_tasks(
     stream = stream or sys.stderr
     paths.out_root(project).mkdir(parents=True, exist_ok=True)
     reporter = Reporter(stream, len(tasks))
+    _drop_damaged_state(project, reporter)
     if tasks:
         DoitMain(_loader(tasks, project, reporter, jobs)).run(["run"])
     # Tasks doit never reached (upstream failed) count as failed too.

@@ -1,4 +1,14 @@
-"""Read edge drawings: a PNG (black borders on white) or an SVG whose strokes are borders."""
+"""Read edge drawings into pixel states (Reichinger et al. 2011, section 4.4).
+
+Every pixel is one of four states, drawn in four colours:
+
+    white  flat interior     black  border (separates areas, ends bends)
+    cyan   bend interior     red    bend border (separates areas inside a bend, keeps it whole)
+
+A PNG uses these colours directly (a grey image has only white and black). In an SVG,
+strokes are borders (red strokes, or class "bend-border", are bend borders) and shapes
+filled cyan (or of class "bend") are bend interiors.
+"""
 
 from __future__ import annotations
 
@@ -14,13 +24,36 @@ from tactilemake.errors import InputError
 FIELD = "source.edges"
 
 
+FLAT, BORDER, BEND, BEND_BORDER = 0, 1, 2, 3
+
+
 @dataclass(frozen=True)
 class EdgeDrawing:
     """A rasterised edge drawing."""
 
-    border: np.ndarray  # (H, W) bool, True on border pixels
+    state: np.ndarray  # (H, W) uint8: FLAT, BORDER, BEND or BEND_BORDER per pixel
     pixel_mm: float  # size of one raster pixel on the object
     to_pixels: tuple[float, float, float]  # (scale, x0, y0): col = (x - x0) * scale
+
+    @property
+    def border(self) -> np.ndarray:
+        """(H, W) bool: pixels that separate areas (either kind of border)."""
+        return (self.state == BORDER) | (self.state == BEND_BORDER)
+
+
+def classify_rgb(rgb: np.ndarray) -> np.ndarray:
+    """Pixel states of an (H, W, 3) uint8 image by the colour code above.
+
+    Colours off the code fall back to lightness: dark is a border, light an interior.
+    """
+    hi = rgb >= 128
+    r, g, b = hi[..., 0], hi[..., 1], hi[..., 2]
+    state = np.where(rgb.astype(np.uint16).sum(axis=2) < 384, BORDER, FLAT).astype(np.uint8)
+    state[r & g & b] = FLAT
+    state[~r & ~g & ~b] = BORDER
+    state[~r & g & b] = BEND
+    state[r & ~g & ~b] = BEND_BORDER
+    return state
 
 
 def _check_size(rows: int, cols: int, shown: str) -> None:
@@ -53,7 +86,10 @@ def read_png_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
     Image.MAX_IMAGE_PIXELS = None  # our own limit applies, checked above
     try:
         with Image.open(path) as im:
-            grey = np.asarray(im.convert("L"))
+            if im.mode in ("1", "L", "I", "I;16", "F", "LA"):
+                state = np.where(np.asarray(im.convert("L")) < 128, BORDER, FLAT).astype(np.uint8)
+            else:
+                state = classify_rgb(np.asarray(im.convert("RGB")))
     except OSError as exc:
         raise InputError(FIELD, f"{shown} is not a readable image ({exc})") from None
     if pixel_mm is None:
@@ -65,7 +101,7 @@ def read_png_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
             f"width_mm {width_mm:g} disagrees with pixel_mm {pixel_mm:g} x {cols} pixels = "
             f"{pixel_mm * cols:g} mm; give only one of them",
         )
-    return EdgeDrawing(grey < 128, float(pixel_mm), (1.0, 0.0, 0.0))
+    return EdgeDrawing(state, float(pixel_mm), (1.0, 0.0, 0.0))
 
 
 def _polyline_pixels(points: np.ndarray) -> np.ndarray:
@@ -80,6 +116,53 @@ def _polyline_pixels(points: np.ndarray) -> np.ndarray:
     pts = points[seg] + delta[seg] * frac[:, None]
     pts = np.vstack([pts, points[-1:]])
     return np.floor(pts).astype(np.int64)
+
+
+def _classes(element) -> set[str]:
+    return set(str(element.values.get("class", "") or "").split())
+
+
+def _is_bend_fill(element) -> bool:
+    fill = element.fill
+    cyan = fill is not None and fill.value is not None and fill.hex[:7].lower() == "#00ffff"
+    return cyan or "bend" in _classes(element)
+
+
+def _is_bend_border(element) -> bool:
+    stroke = element.stroke
+    red = stroke is not None and stroke.value is not None and stroke.hex[:7].lower() == "#ff0000"
+    return red or "bend-border" in _classes(element)
+
+
+def _subpaths(path, scale: float) -> list[np.ndarray]:
+    """Each subpath of an svgelements Path as an (n, 2) polyline in raster pixels."""
+    import svgelements as se
+
+    out: list[np.ndarray] = []
+    current: list[np.ndarray] = []
+    for seg in path:
+        if isinstance(seg, se.Move):
+            if current:
+                out.append(np.vstack(current))
+            current = []
+            continue
+        if seg.start is None or seg.end is None:
+            continue
+        n = max(2, math.ceil(seg.length(error=1e-3) * scale) + 1)
+        current.append(np.asarray(seg.npoint(np.linspace(0.0, 1.0, n)), dtype=float) * scale)
+    if current:
+        out.append(np.vstack(current))
+    return out
+
+
+def polygon_mask(ring: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """Pixels whose centres lie inside the (n, 2) (x, y) polygon ``ring``."""
+    from skimage.draw import polygon
+
+    mask = np.zeros(shape, dtype=bool)
+    rr, cc = polygon(ring[:, 1] - 0.5, ring[:, 0] - 0.5, shape)
+    mask[rr, cc] = True
+    return mask
 
 
 def read_svg_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: float | None) -> EdgeDrawing:
@@ -106,22 +189,25 @@ def read_svg_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
     scale = cols / doc_w  # raster px per document px
     rows = max(1, round(doc_h * scale))
     _check_size(rows, cols, shown)
-    border = np.zeros((rows, cols), dtype=bool)
-    for element in svg.elements():
-        if not isinstance(element, se.Shape) or isinstance(element, se.SVG):
-            continue
+    state = np.zeros((rows, cols), dtype=np.uint8)
+    shapes = [e for e in svg.elements() if isinstance(e, se.Shape) and not isinstance(e, se.SVG)]
+    # Bend fills first, so that strokes drawn over them stay borders.
+    for element in shapes:
+        if _is_bend_fill(element):
+            inside = np.zeros((rows, cols), dtype=bool)
+            for ring in _subpaths(se.Path(element), scale):
+                inside ^= polygon_mask(ring, (rows, cols))  # even-odd within one shape
+            state[inside] = BEND
+    for element in shapes:
         if element.stroke is None or element.stroke.value is None:
             continue
-        path_ = se.Path(element)
-        for seg in path_:
-            if isinstance(seg, se.Move) or seg.start is None or seg.end is None:
-                continue
-            length = seg.length(error=1e-3) * scale
-            n = max(2, math.ceil(length) + 1)
-            pts = np.asarray(seg.npoint(np.linspace(0.0, 1.0, n)), dtype=float) * scale
-            pix = _polyline_pixels(pts)
+        kind = BEND_BORDER if _is_bend_border(element) else BORDER
+        for line in _subpaths(se.Path(element), scale):
+            pix = _polyline_pixels(line)
             keep = (pix[:, 0] >= 0) & (pix[:, 0] < cols) & (pix[:, 1] >= 0) & (pix[:, 1] < rows)
-            border[pix[keep, 1], pix[keep, 0]] = True
+            hit = state[pix[keep, 1], pix[keep, 0]]
+            # A black border wins over a red one where both are drawn.
+            state[pix[keep, 1], pix[keep, 0]] = np.where(hit == BORDER, BORDER, kind)
     # User units -> raster pixels, through the viewBox.
     vb = svg.viewbox
     if vb is not None and vb.width:
@@ -129,7 +215,7 @@ def read_svg_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
         to_px = (unit, float(vb.x), float(vb.y))
     else:
         to_px = (scale, 0.0, 0.0)
-    return EdgeDrawing(border, width_mm / cols, to_px)
+    return EdgeDrawing(state, width_mm / cols, to_px)
 
 
 def read_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: float | None) -> EdgeDrawing:

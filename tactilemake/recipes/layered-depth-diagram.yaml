@@ -8,6 +8,7 @@ stages:
     params:
       merge_below_mm2: 2.0     # unnamed specks smaller than this join their neighbour
   - stage: heights
+  - stage: relief
   - stage: layers
     params:
       simplify_mm: 0.05        # cut path tolerance, well under a laser's 0.1-0.2 mm kerf

@@ -18,8 +18,14 @@ def check_inputs(spec: SpecFile) -> None:
         drawing = read_edges(spec.resolve(src), src, width_mm=m.width_mm, pixel_mm=m.pixel_mm)
     except InputError as exc:
         raise SpecError(spec.shown, [(spec.line(exc.field), exc.field, exc.message)]) from None
+    from scipy import ndimage
+
+    from tactilemake.stages.areas import FOUR
+
     rows, cols = drawing.border.shape
     scale, x0, y0 = drawing.to_pixels
+    comp, _ = ndimage.label(~drawing.border, structure=FOUR)  # the areas stage's components
+    owner: dict[int, str] = {}
     problems = []
     for name, area in m.areas.items():
         x, y = area.seed
@@ -41,5 +47,16 @@ def check_inputs(spec: SpecFile) -> None:
                     "seed lies on a border pixel; move it into the interior of the area",
                 )
             )
+        elif int(comp[r, c]) in owner:
+            problems.append(
+                (
+                    spec.line(field),
+                    field,
+                    f"seed lies in the same area as {owner[int(comp[r, c])]!r}; "
+                    "an unbroken border must separate them",
+                )
+            )
+        else:
+            owner[int(comp[r, c])] = name
     if problems:
         raise SpecError(spec.shown, problems)

@@ -122,11 +122,17 @@ def pydantic_problems(
 ) -> list[tuple[int | None, str, str]]:
     """One (line, field, message) per pydantic error."""
     problems = []
-    for err in exc.errors():
+    errors = exc.errors()
+    for err in errors:
+        # pydantic counts only the valid items of a sequence, so one bad output also reads
+        # "should have at least 1 item ... not 0"; the item's own error is the real one.
+        n = len(err["loc"])
+        if err["type"] == "too_short" and any(len(o["loc"]) > n and o["loc"][:n] == err["loc"] for o in errors):
+            continue
         loc = _clean_loc(err, doc.data)
         allowed = None
         if err["type"] == "extra_forbidden":
-            model = _model_at(loc[:-1] or ("",), doc.data, spec, outputs or {}) if spec else None
+            model = _model_at(loc, doc.data, spec, outputs or {}) if spec else None
             if model is not None:
                 allowed = sorted(model.model_fields)
         message = _message(err, allowed, sorted(outputs or {}))

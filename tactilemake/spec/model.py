@@ -25,11 +25,25 @@ class Frozen(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
 
+class Bend(Frozen):
+    """How a bend area interpolates between its neighbours (Reichinger et al. 2011, 4.3)."""
+
+    t: float = Field(1.0, gt=0)  # inverse-distance power: 1 linear, > 1 C1-continuous seams
+    planar: bool = False  # fit one plane through the surrounding pixels instead
+
+    @model_validator(mode="before")
+    @classmethod
+    def _short_form(cls, data: Any) -> Any:
+        return {} if data is True else data
+
+
 class Area(Frozen):
     """A named area: the 4-connected interior that holds its seed point."""
 
     seed: tuple[float, float]  # (x, y) in the edge drawing's own units
     min_layer: int = Field(0, ge=0)
+    #: Makes the area a bend area (or sets how a bend drawn in cyan interpolates).
+    bend: Bend | None = None
 
     @model_validator(mode="before")
     @classmethod

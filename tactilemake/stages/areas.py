@@ -1,19 +1,22 @@
-"""Areas of an edge image (Reichinger et al. 2011, section 4.1).
+"""Areas of an edge image (Reichinger et al. 2011, sections 4.1 and 4.4).
 
-Areas are the 4-connected components of non-border pixels; a named area is the
-component holding its seed. Border pixels, and unnamed specks too small to matter,
-take the label of the nearest area, so the height map has no gaps and cut lines run
+Areas are the 4-connected components of flat-interior pixels and of bend-interior
+pixels; a named area is the component holding its seed. Bend-interior and
+bend-border pixels that touch form one bend group: a sheet that bends smoothly
+between its neighbours. Border pixels, and unnamed specks too small to matter, take
+the label of the nearest area, so the height map has no gaps and cut lines run
 along the middle of each drawn border.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
 from tactilemake.errors import InputError
+from tactilemake.io.edges import BEND, BEND_BORDER, BORDER, FLAT
 
 FOUR = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], dtype=bool)
 
@@ -25,25 +28,37 @@ class Areas:
     labels: np.ndarray  # (H, W) int32: 1..n_named for named areas, then unnamed ones
     names: tuple[str, ...]  # names[k - 1] is label k for named areas
     unnamed: tuple[tuple[int, int, int], ...]  # (label, row, col) of a pixel in each unnamed area
+    bend: np.ndarray  # (n_labels + 1,) bool: the label is a bend area
+    group: np.ndarray  # (n_labels + 1,) int32: bend group of a bend area (1..), 0 for flat areas
+
+
+def _first_pixel(comp: np.ndarray, k: int, sl: tuple[slice, slice]) -> tuple[int, int]:
+    sub = comp[sl] == k
+    r, c = np.unravel_index(int(np.argmax(sub)), sub.shape)
+    return int(r + sl[0].start), int(c + sl[1].start)
 
 
 def label_areas(
-    border: np.ndarray,
+    state: np.ndarray,
     seeds: Mapping[str, tuple[int, int]],
     *,
     merge_below_px: int = 0,
+    bend_names: Collection[str] = (),
 ) -> Areas:
-    """Label the areas of an edge image and fill its borders.
+    """Label the areas of an edge image, group bends and fill borders.
 
     Parameters
     ----------
-    border : (H, W) bool ndarray
-        True on border pixels.
+    state : (H, W) bool or uint8 ndarray
+        True on border pixels (a plain edge image), or pixel states FLAT, BORDER,
+        BEND, BEND_BORDER as from :mod:`tactilemake.io.edges`.
     seeds : mapping of str to (row, col)
         One seed pixel per named area, in spec order.
     merge_below_px : int, optional
         Unnamed components with fewer pixels join the nearest area like borders do;
-        larger unnamed components become areas of their own (on layer 0).
+        larger unnamed components become areas of their own (flat ones on layer 0).
+    bend_names : collection of str, optional
+        Named areas drawn flat that are to be bend areas.
 
     Returns
     -------
@@ -57,10 +72,16 @@ def label_areas(
     """
     from scipy import ndimage
 
-    if border.ndim != 2 or border.dtype != bool:
-        raise ValueError(f"border must be a 2-D bool array, got {border.dtype} with shape {border.shape}")
-    rows, cols = border.shape
-    comp, n_comp = ndimage.label(~border, structure=FOUR)
+    if state.ndim != 2 or state.dtype not in (np.bool_, np.uint8):
+        raise ValueError(f"state must be a 2-D bool or uint8 array, got {state.dtype} with shape {state.shape}")
+    if state.dtype == np.bool_:
+        state = np.where(state, BORDER, FLAT).astype(np.uint8)
+    rows, cols = state.shape
+    # Flat and bend interiors are labelled apart; one id space: bend ids follow flat ids.
+    flat_comp, n_flat = ndimage.label(state == FLAT, structure=FOUR)
+    bend_comp, n_bend = ndimage.label(state == BEND, structure=FOUR)
+    comp = np.where(bend_comp > 0, bend_comp + n_flat, flat_comp).astype(np.int32)
+    n_comp = n_flat + n_bend
     owner: dict[int, str] = {}
     for name, (r, c) in seeds.items():
         if not (0 <= r < rows and 0 <= c < cols):
@@ -70,33 +91,55 @@ def label_areas(
             )
         k = int(comp[r, c])
         if k == 0:
-            raise InputError(
-                f"areas.{name}", "seed lies on a border pixel; move it into the interior of the area"
-            )
+            kind = "bend border" if state[r, c] == BEND_BORDER else "border"
+            raise InputError(f"areas.{name}", f"seed lies on a {kind} pixel; move it into the interior of the area")
         if k in owner:
             raise InputError(
                 f"areas.{name}",
                 f"seed lies in the same area as {owner[k]!r}; an unbroken border must separate them",
             )
         owner[k] = name
+    by_name = {v: k for k, v in owner.items()}
+    names = tuple(seeds)
     sizes = np.bincount(comp.ravel(), minlength=n_comp + 1)
     remap = np.zeros(n_comp + 1, dtype=np.int32)
-    names = tuple(seeds)
     for i, name in enumerate(names):
-        remap[next(k for k, v in owner.items() if v == name)] = i + 1
+        remap[by_name[name]] = i + 1
     unnamed_ids = [k for k in range(1, n_comp + 1) if k not in owner and sizes[k] >= merge_below_px]
     remap[unnamed_ids] = np.arange(len(names) + 1, len(names) + 1 + len(unnamed_ids), dtype=np.int32)
+    n_labels = len(names) + len(unnamed_ids)
     labels = remap[comp]
+
+    is_bend = np.zeros(n_labels + 1, dtype=bool)
+    is_bend[remap[n_flat + 1 :]] = True
+    for name in bend_names:
+        is_bend[remap[by_name[name]]] = True
+    is_bend[0] = False
+    # Bend groups: bend interiors (drawn or named) and bend borders that touch.
+    in_bend = is_bend[labels] | (state == BEND_BORDER)
+    groups, _ = ndimage.label(in_bend, structure=FOUR)
+    group = np.zeros(n_labels + 1, dtype=np.int32)
+    bend_px = is_bend[labels]
+    group[labels[bend_px]] = groups[bend_px]
+    # Renumber groups 1.. in label order, so numbering does not depend on raster order.
+    order = {g: i + 1 for i, g in enumerate(dict.fromkeys(int(g) for g in group[1:] if g))}
+    group = np.array([order.get(int(g), 0) for g in group], dtype=np.int32)
+
     unnamed = []
     if unnamed_ids:
         where = ndimage.find_objects(comp)
         for k in unnamed_ids:
-            sl = where[k - 1]
-            sub = comp[sl] == k
-            r, c = np.unravel_index(int(np.argmax(sub)), sub.shape)
-            unnamed.append((int(remap[k]), int(r + sl[0].start), int(c + sl[1].start)))
+            unnamed.append((int(remap[k]), *_first_pixel(comp, k, where[k - 1])))
+
+    # Bend borders go to the nearest bend area (a bend border inside no bend is a plain border),
+    # then every other gap to the nearest area of any kind.
+    bend_labels = np.where(bend_px, labels, 0)
+    red = (state == BEND_BORDER) & (labels == 0)
+    if red.any() and bend_px.any():
+        filled = fill_borders(bend_labels)
+        labels = np.where(red, filled, labels)
     labels = fill_borders(labels)
-    return Areas(labels, names, tuple(unnamed))
+    return Areas(labels, names, tuple(unnamed), is_bend, group)
 
 
 def fill_borders(labels: np.ndarray) -> np.ndarray:
@@ -108,7 +151,5 @@ def fill_borders(labels: np.ndarray) -> np.ndarray:
         return labels
     if gaps.all():
         raise InputError("source.edges", "the edge image has no area interiors (every pixel is a border)")
-    # Only pixels near a gap matter: work on the gaps' bounding boxes would not bound
-    # thick borders, so take the exact nearest-neighbour map once.
     idx = ndimage.distance_transform_edt(gaps, return_distances=False, return_indices=True)
     return labels[idx[0], idx[1]]

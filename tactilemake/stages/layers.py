@@ -1,164 +1,376 @@
-"""Layers of a flat layered depth diagram (Reichinger et al. 2011, section 4.5, flat areas).
+"""Layer extraction (Reichinger et al. 2011, section 4.5 and Algorithm 1).
 
-Layer ``l`` is every pixel whose height is at least ``l``; each 4-connected piece
-of it is cut along its outline. Outlines are traced between pixel centres
-(marching squares) and simplified to a tolerance well under a laser's kerf.
+Flat areas are cut from the layers they reach. A bend group (bend areas and the flat
+areas they join) is one continuous sheet on its base layer; where the relief rises
+above the base the sheet rests on support pieces, and discontinuities on bends add
+``b`` more bent sheets on top (the bend thickness). Each layer has a main and a support
+part, each a local height map: absent (NaN here, -inf in the paper), 0 where flat,
+non-zero where the sheet bends.
 """
 
 from __future__ import annotations
 
+import graphlib
 from dataclasses import dataclass
 
 import numpy as np
 
+from tactilemake.errors import InputError
 from tactilemake.stages.areas import FOUR
+from tactilemake.stages.outlines import label_spot, trace_rings, trace_slits
 
-#: Narrowest label, as a fraction of the requested label height, before a piece goes unlabelled.
-MIN_LABEL_FRACTION = 0.4
-#: Width of one character of the engraving font, relative to its height (with spacing).
-CHAR_WIDTH = 0.75
+#: Neighbouring pixels whose local heights differ by this many layers are cut apart.
+CUT_STEP = 0.5
+#: Parts of a piece split off by a height jump smaller than this (mm2) stay joined to it:
+#: such slivers arise where a bend meets two very different heights at a corner.
+MIN_PART_MM2 = 4.0
+#: Heights within this many layers of a sheet's level count as reaching it (float rounding).
+LIFT_EPS = 1e-4
+MIN_LABEL_FRACTION = 0.4  # narrowest label, relative to the requested size, before none is engraved
+CHAR_WIDTH = 0.75  # width of one engraved character relative to its height
 
 
 @dataclass(frozen=True)
 class Piece:
     """One piece to cut: an outline with holes, and where its number is engraved."""
 
-    number: int  # 1-based within its layer
-    outer: np.ndarray  # (n, 2) float, (x, y) mm, closed implicitly
-    holes: tuple[np.ndarray, ...]  # each (m, 2) float, (x, y) mm
-    areas: tuple[int, ...]  # labels of the areas the piece shows
+    id: str  # "3.2" main layer 3 piece 2; "3s.1" support layer 3 piece 1
+    layer: int
+    role: str  # "main" | "support"
+    number: int
+    outer: np.ndarray  # (n, 2) float, (x, y) mm
+    holes: tuple[np.ndarray, ...]
+    slits: tuple[np.ndarray, ...]  # open inner cuts where the sheet steps, (m, 2) mm each
+    areas: tuple[int, ...]  # labels of the areas the piece covers
     area_mm2: float
-    label_xy: tuple[float, float] | None  # centre of the engraved number, mm
-    label_mm: float  # text height of the engraved number (0 when unlabelled)
+    bent: bool
+    local_range: tuple[float, float]  # lowest and highest local height, layers
+    label_xy: tuple[float, float] | None
+    label_mm: float
 
 
 @dataclass(frozen=True)
-class Layer:
-    index: int  # 0 is the base sheet
-    pieces: tuple[Piece, ...]
+class SheetGroup:
+    """A bend group in the sense of section 4.5: bends and the flat areas they join."""
+
+    labels: tuple[int, ...]  # every area label of the group
+    base: int  # base layer of its continuous sheet
+    candidates: tuple[int, ...]  # possible base layers k = h - b of its flat areas
 
 
-def _rings(mask: np.ndarray, tolerance_px: float) -> list[np.ndarray]:
-    """Closed boundary rings (row, col) of a padded bool mask, simplified."""
-    from skimage.measure import approximate_polygon, find_contours
+@dataclass(frozen=True)
+class Layers:
+    pieces: tuple[Piece, ...]  # by layer, main before support, then number
+    groups: tuple[SheetGroup, ...]
+    thickness: np.ndarray  # (n_labels + 1,) int: bend thickness b per label
+    top: np.ndarray  # (H, W) float32: re-stacked top surface height (layers), for verification
+    #: Per layer and role: (level, role, piece number map, local height map), every ``stack_step`` pixels.
+    stacks: tuple[tuple[int, str, np.ndarray, np.ndarray], ...]
+    stack_step: int
 
-    rings = []
-    for ring in find_contours(mask.astype(np.uint8), 0.5):
-        if len(ring) < 4:
+
+def _pairs(labels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unique unordered pairs of 4-adjacent labels, and how many pixel edges each shares."""
+    a = np.concatenate([labels[:, :-1].ravel(), labels[:-1, :].ravel()])
+    b = np.concatenate([labels[:, 1:].ravel(), labels[1:, :].ravel()])
+    diff = a != b
+    lo, hi = np.minimum(a[diff], b[diff]).astype(np.int64), np.maximum(a[diff], b[diff]).astype(np.int64)
+    code, counts = np.unique(lo * (int(labels.max()) + 1) + hi, return_counts=True)
+    n = int(labels.max()) + 1
+    return np.column_stack([code // n, code % n]), counts
+
+
+def plan_sheets(
+    labels: np.ndarray, heights: np.ndarray, is_bend: np.ndarray, group: np.ndarray, names=()
+) -> tuple[list[SheetGroup], np.ndarray]:
+    """Sheet groups with their base layers, and the bend thickness of every label."""
+    n = len(heights)
+    pairs, counts = _pairs(labels)
+    neighbours: dict[int, dict[int, int]] = {}
+    for (p, q), c in zip(pairs.tolist(), counts.tolist(), strict=True):
+        neighbours.setdefault(p, {})[q] = c
+        neighbours.setdefault(q, {})[p] = c
+    thickness = np.zeros(n, dtype=np.int64)
+    groups: list[SheetGroup] = []
+    bend_groups = sorted({int(g) for g in group[1:] if g})
+    # Flat areas joined by bends, transitively: union-find over bend groups and flat labels.
+    parent = list(range(n + len(bend_groups) + 1))
+
+    def find(x: int) -> int:
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    node_of_group = {g: n + i for i, g in enumerate(bend_groups)}
+    touches: dict[int, dict[int, int]] = {g: {} for g in bend_groups}  # bend group -> flat -> offset
+    for k in range(1, n):
+        if is_bend[k]:
+            g = int(group[k])
+            parent[find(k)] = find(node_of_group[g])
+            for q in neighbours.get(k, {}):
+                if not is_bend[q]:
+                    touches[g][q] = max(touches[g].get(q, -(10**9)), int(heights[k]))
+                    parent[find(q)] = find(node_of_group[g])
+    # Bend thickness over the flat areas (section 4.5): delta of touching offsets along each bend.
+    same = list(range(n))
+
+    def root(x: int) -> int:
+        while same[x] != x:
+            same[x] = same[same[x]]
+            x = same[x]
+        return x
+
+    edges: list[tuple[int, int, int]] = []
+    for g in bend_groups:
+        flats = sorted(touches[g])
+        for i, f1 in enumerate(flats):
+            for f2 in flats[i + 1 :]:
+                delta = touches[g][f2] - touches[g][f1]
+                if delta == 0:
+                    same[root(f2)] = root(f1)
+                else:
+                    lo, hi = (f1, f2) if delta > 0 else (f2, f1)
+                    edges.append((lo, hi, abs(delta)))
+    preds: dict[int, list[tuple[int, int]]] = {}
+    for lo, hi, d in edges:
+        preds.setdefault(root(hi), []).append((root(lo), d))
+    sorter = graphlib.TopologicalSorter({k: {p for p, _ in v} for k, v in preds.items()})
+    try:
+        order = list(sorter.static_order())
+    except graphlib.CycleError as exc:
+        cyc = ", ".join(names[k - 1] if 0 < k <= len(names) else f"unnamed-{k}" for k in exc.args[1])
+        raise InputError("depth", f"discontinuities on bends contradict each other around {cyc}") from None
+    b_root: dict[int, int] = {}
+    for node in order:
+        b_root[node] = max((d + b_root.get(p, 0) for p, d in preds.get(node, [])), default=0)
+    for k in range(1, n):
+        if not is_bend[k]:
+            thickness[k] = b_root.get(root(k), 0)
+    for k in range(1, n):
+        if is_bend[k]:
+            flat_nb = [thickness[q] for q in neighbours.get(k, {}) if not is_bend[q]]
+            thickness[k] = max(flat_nb, default=0)
+
+    members: dict[int, list[int]] = {}
+    for g in bend_groups:
+        members.setdefault(find(node_of_group[g]), [])
+    for k in range(1, n):
+        r = find(k)
+        if r in members:
+            members[r].append(k)
+    for ks in members.values():
+        inside = set(ks)
+        flats = [k for k in ks if not is_bend[k]]
+        cands = sorted({int(heights[k] - thickness[k]) for k in flats} - {lv for lv in range(-99, 0)})
+        if not flats:
             continue
-        simple = approximate_polygon(ring, tolerance_px) if tolerance_px > 0 else ring
-        rings.append(simple[:-1] if np.array_equal(simple[0], simple[-1]) else simple)
-    return rings
+        cands = cands or [0]
+
+        def score(level: int) -> int:
+            # Shared border with outside areas present (and flat) on that layer: no cut needed there.
+            return sum(
+                c
+                for k in flats
+                if heights[k] - thickness[k] == level
+                for q, c in neighbours.get(k, {}).items()
+                if q not in inside and heights[q] >= level
+            )
+
+        base = max(cands, key=lambda lv: (score(lv), -lv))
+        groups.append(SheetGroup(tuple(sorted(ks)), int(base), tuple(cands)))
+    groups.sort(key=lambda s: s.labels)
+    return groups, thickness
 
 
-def _signed_area(ring: np.ndarray) -> float:
-    x, y = ring[:, 1], ring[:, 0]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
-
-
-def _label_spot(
-    inside: np.ndarray, covered: np.ndarray, need_px: float
-) -> tuple[tuple[float, float] | None, float]:
-    """Best engraving spot in a piece: under the next layer if room, else anywhere inside.
-
-    Returns the (row, col) of the spot and the radius (px) available there.
-    """
+def _pieces_of(present: np.ndarray, local: np.ndarray, min_part_px: int = 0) -> tuple[np.ndarray, int]:
+    """Label pieces: 4-connected present pixels, cut where the local height jumps."""
     from scipy import ndimage
 
-    # Half resolution is plenty to place a label and keeps big pieces cheap.
-    step = 2 if inside.size > 40_000 else 1
-    best: tuple[tuple[float, float] | None, float] = (None, 0.0)
-    for region in (inside & covered, inside):
-        sub = region[::step, ::step]
-        if not sub.any():
-            continue
-        dist = ndimage.distance_transform_edt(np.pad(sub, 1))[1:-1, 1:-1]
-        i = int(np.argmax(dist))
-        r, c = np.unravel_index(i, dist.shape)
-        radius = float(dist[r, c]) * step - step
-        spot = ((r * step) + (step - 1) / 2, (c * step) + (step - 1) / 2)
-        if radius >= need_px:
-            return spot, radius
-        if radius > best[1]:
-            best = (spot, radius)
-    return best
+    coarse, n = ndimage.label(present, structure=FOUR)
+    if n == 0:
+        return coarse, 0
+    jump_h = present[:, :-1] & present[:, 1:] & (np.abs(local[:, :-1] - local[:, 1:]) >= CUT_STEP)
+    jump_v = present[:-1, :] & present[1:, :] & (np.abs(local[:-1, :] - local[1:, :]) >= CUT_STEP)
+    if not (jump_h.any() or jump_v.any()):
+        return coarse, n
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    split = np.unique(np.concatenate([coarse[:, :-1][jump_h], coarse[:-1, :][jump_v]]))
+    out = coarse.copy()
+    next_id = n + 1
+    boxes = ndimage.find_objects(coarse)
+    for k in split.tolist():
+        sl = boxes[k - 1]
+        sub = coarse[sl] == k
+        loc = local[sl]
+        idx = -np.ones(sub.shape, dtype=np.int64)
+        idx[sub] = np.arange(int(sub.sum()))
+        rows, cols = [], []
+        for a, b in (((slice(None), slice(None, -1)), (slice(None), slice(1, None))),
+                     ((slice(None, -1), slice(None)), (slice(1, None), slice(None)))):
+            ok = sub[a] & sub[b] & (np.abs(loc[a] - loc[b]) < CUT_STEP)
+            rows.append(idx[a][ok])
+            cols.append(idx[b][ok])
+        m = int(sub.sum())
+        r, c = np.concatenate(rows), np.concatenate(cols)
+        graph = coo_matrix((np.ones(len(r), dtype=np.int8), (r, c)), shape=(m, m))
+        count, comp = connected_components(graph, directed=False)
+        # Keep the first part's id; number the others after all coarse pieces.
+        new = np.where(comp == comp[0], k, next_id + comp - (comp > comp[0]) - 1)
+        part = np.zeros(sub.shape, dtype=np.int64)
+        part[sub] = new
+        sizes = np.bincount(new - new.min())
+        small = sizes[new - new.min()] < min_part_px
+        if small.any() and not small.all():
+            keep = sub.copy()
+            keep[sub] = ~small
+            idx_r, idx_c = ndimage.distance_transform_edt(~keep, return_distances=False, return_indices=True)
+            part = np.where(sub & ~keep, part[idx_r, idx_c], part)
+        view = out[sl]
+        view[sub] = part[sub]
+        next_id += count - 1
+    # Renumber in raster order of first pixel, so numbers read top-left to bottom-right.
+    flat = out.ravel()
+    firsts = np.unique(flat[flat > 0], return_index=True)[1]
+    order = np.argsort(firsts)
+    ids = np.unique(flat[flat > 0])[order]
+    remap = np.zeros(next_id, dtype=np.int32)
+    remap[ids] = np.arange(1, len(ids) + 1)
+    return remap[out], len(ids)
+
+
+def layer_maps(
+    relief: np.ndarray, labels: np.ndarray, groups: list[SheetGroup], thickness: np.ndarray
+) -> tuple[int, callable]:
+    """Number of layers and a function giving (main, support) local maps of layer L (Algorithm 1)."""
+    n = int(labels.max()) + 1
+    base_of = np.full(n, -1, dtype=np.int64)
+    for s in groups:
+        base_of[list(s.labels)] = s.base
+    in_group = base_of[labels] >= 0  # (H, W) bool
+    base = base_of[labels].astype(np.float32)
+    b = thickness.astype(np.float32)[labels]
+    h = relief
+    lifted = h - b - 1 + LIFT_EPS  # a sheet needs support up to here
+    top_index = int(np.floor(h[~in_group].max())) if (~in_group).any() else 0
+    if groups:
+        top_index = max(top_index, int(max(s.base for s in groups) + thickness.max()),
+                        int(np.floor(lifted[in_group].max())))
+
+    def maps(level: int) -> tuple[np.ndarray, np.ndarray]:
+        main = np.full(h.shape, np.nan, dtype=np.float32)
+        support = np.full(h.shape, np.nan, dtype=np.float32)
+        main[~in_group & (h >= level)] = 0.0
+        if groups:
+            within = in_group & (base <= level) & (level <= base + b)
+            main[within] = (h - base - b)[within]
+            support[within & (lifted >= level)] = 0.0
+            main[in_group & ~within & (lifted >= level)] = 0.0
+        return main, support
+
+    return top_index + 1, maps
 
 
 def extract_layers(
     labels: np.ndarray,
+    relief: np.ndarray,
     heights: np.ndarray,
     *,
+    is_bend: np.ndarray | None = None,
+    group: np.ndarray | None = None,
     pixel_mm: float,
     simplify_mm: float = 0.05,
     label_mm: float = 4.0,
-) -> list[Layer]:
-    """Cut outlines of every layer of a flat layered depth diagram.
+    names=(),
+) -> Layers:
+    """Main and support layers of a layered depth diagram, as pieces to cut.
 
     Parameters
     ----------
     labels : (H, W) int ndarray
-        Area label per pixel (no zeros: borders filled), as from :func:`label_areas`.
+        Area label per pixel, borders filled.
+    relief : (H, W) float ndarray
+        Height in layers of the top surface (see :func:`interpolate_bends`).
     heights : (n_labels + 1,) int ndarray
-        Height in layers per label; ``heights[0]`` is unused.
+        Height of each flat area, relative height of each bend area.
+    is_bend, group : (n_labels + 1,) ndarrays, optional
+        Bend areas and their bend groups; none when omitted.
     pixel_mm : float
-        Size of one pixel on the object.
+        Pixel size.
     simplify_mm : float, optional
-        Largest distance a simplified outline may stray from the traced one.
+        Tolerance of the cut paths.
     label_mm : float, optional
-        Height of the engraved piece number; smaller where a piece is narrow.
+        Height of engraved piece numbers, smaller in narrow pieces.
 
     Returns
     -------
-    list of Layer
-        Layers 0 .. max height; layer 0 is the full base sheet.
+    Layers
     """
-    from scipy import ndimage
-
-    if labels.ndim != 2:
-        raise ValueError(f"labels must be 2-D, got shape {labels.shape}")
-    if heights.ndim != 1 or heights.shape[0] <= int(labels.max()):
-        raise ValueError(f"heights needs one value per label, got shape {heights.shape}")
+    if labels.shape != relief.shape:
+        raise ValueError(f"labels {labels.shape} and relief {relief.shape} differ in shape")
     if pixel_mm <= 0:
         raise ValueError(f"pixel_mm must be positive, got {pixel_mm}")
-    hmap = heights.astype(np.int32)[labels]  # (H, W) int
-    top = int(hmap.max())
-    tolerance_px = simplify_mm / pixel_mm
-    layers = []
-    for level in range(top + 1):
-        mask = hmap >= level
-        covered = hmap >= level + 1
-        pieces_lab, _n = ndimage.label(mask, structure=FOUR)
-        pieces = []
-        for k, sl in enumerate(ndimage.find_objects(pieces_lab), start=1):
-            rs = slice(max(sl[0].start - 1, 0), sl[0].stop + 1)
-            cs = slice(max(sl[1].start - 1, 0), sl[1].stop + 1)
-            inside = pieces_lab[rs, cs] == k
-            rings = _rings(np.pad(inside, 1), tolerance_px)
-            offset = np.array([rs.start - 1, cs.start - 1], dtype=float)
-            rings = [ring + offset for ring in rings]
-            areas = [abs(_signed_area(r)) for r in rings]
-            outer_i = int(np.argmax(areas))
-            to_mm = lambda ring: np.column_stack(  # noqa: E731
-                [(ring[:, 1] + 0.5) * pixel_mm, (ring[:, 0] + 0.5) * pixel_mm]
-            )
-            label_text_px = label_mm / pixel_mm
-            need = 0.5 * label_text_px * max(1.0, CHAR_WIDTH * len(f"{level}.{k}")) + 1
-            spot, radius = _label_spot(inside, covered[rs, cs], need)
-            size = label_mm * min(1.0, radius / need) if spot is not None else 0.0
-            if size < MIN_LABEL_FRACTION * label_mm:
-                spot, size = None, 0.0
-            pieces.append(
-                Piece(
-                    number=k,
-                    outer=to_mm(rings[outer_i]),
-                    holes=tuple(to_mm(r) for i, r in enumerate(rings) if i != outer_i),
-                    areas=tuple(int(a) for a in np.unique(labels[rs, cs][inside])),
-                    area_mm2=float(inside.sum()) * pixel_mm**2,
-                    label_xy=None
-                    if spot is None
-                    else ((spot[1] + cs.start + 0.5) * pixel_mm, (spot[0] + rs.start + 0.5) * pixel_mm),
-                    label_mm=size,
-                )
-            )
-        layers.append(Layer(level, tuple(pieces)))
-    return layers
+    n = int(labels.max()) + 1
+    if heights.shape[0] < n:
+        raise ValueError(f"heights needs one value per label, got shape {heights.shape}")
+    is_bend = np.zeros(n, dtype=bool) if is_bend is None else is_bend
+    group = np.zeros(n, dtype=np.int32) if group is None else group
+    groups, thickness = plan_sheets(labels, heights, is_bend, group, names)
+    count, maps = layer_maps(relief.astype(np.float32), labels, groups, thickness)
+    top = np.full(relief.shape, -np.inf, dtype=np.float32)
+    step = 4 if labels.size > 1_000_000 else 1
+    pieces: list[Piece] = []
+    stacks = []
+    for level in range(count):
+        main, support = maps(level)
+        above_main, _ = maps(level + 1) if level + 1 < count else (None, None)
+        covered = np.isfinite(above_main) if above_main is not None else np.zeros(labels.shape, bool)
+        for role, local in (("main", main), ("support", support)):
+            present = np.isfinite(local)
+            if not present.any():
+                continue
+            np.maximum(top, np.where(present, level + local + 1, -np.inf), out=top)
+            plab, count_p = _pieces_of(present, np.nan_to_num(local), int(MIN_PART_MM2 / pixel_mm**2))
+            stacks.append((level, role, plab[::step, ::step].copy(), local[::step, ::step].copy()))
+            pieces += _cut(plab, count_p, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm)
+    return Layers(tuple(pieces), tuple(groups), thickness.astype(np.int32), top,
+                  tuple(stacks), step)
+
+
+def _cut(plab, count, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm) -> list[Piece]:
+    from scipy import ndimage
+
+    out = []
+    prefix = f"{level}" if role == "main" else f"{level}s"
+    for k, sl in enumerate(ndimage.find_objects(plab), start=1):
+        if sl is None:
+            continue
+        rs = slice(max(sl[0].start - 1, 0), sl[0].stop + 1)
+        cs = slice(max(sl[1].start - 1, 0), sl[1].stop + 1)
+        inside = plab[rs, cs] == k
+        outer, holes = trace_rings(np.pad(inside, 1), pixel_mm=pixel_mm, origin=(rs.start - 1, cs.start - 1),
+                                   tolerance_mm=simplify_mm)
+        vals = local[rs, cs][inside]
+        slits = ()
+        if role == "main" and np.abs(vals).max() > 1e-6:
+            slits = tuple(trace_slits(inside, np.nan_to_num(local[rs, cs]), CUT_STEP, pixel_mm=pixel_mm,
+                                      origin=(rs.start, cs.start), tolerance_mm=simplify_mm))
+        text = f"{prefix}.{k}"
+        need = 0.5 * (label_mm / pixel_mm) * max(1.0, CHAR_WIDTH * len(text)) + 1
+        spot, radius = label_spot(inside, covered[rs, cs], need)
+        size = label_mm * min(1.0, radius / need) if spot is not None else 0.0
+        if size < MIN_LABEL_FRACTION * label_mm:
+            spot, size = None, 0.0
+        out.append(Piece(
+            id=text, layer=level, role=role, number=k, outer=outer, holes=tuple(holes), slits=slits,
+            areas=tuple(int(a) for a in np.unique(labels[rs, cs][inside])),
+            area_mm2=float(inside.sum()) * pixel_mm**2,
+            bent=bool(np.abs(vals).max() > 1e-6),
+            local_range=(float(vals.min()), float(vals.max())),
+            label_xy=None if spot is None else ((spot[1] + cs.start + 0.5) * pixel_mm,
+                                                (spot[0] + rs.start + 0.5) * pixel_mm),
+            label_mm=size,
+        ))
+    return out

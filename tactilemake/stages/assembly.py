@@ -1,0 +1,94 @@
+"""Assembly: which piece rests on which, the gluing order, and a check of the stack.
+
+Every piece occupies one sheet thickness above its local height; at each point the
+pieces present are stacked by height. A piece must be glued after the pieces
+directly under it, and the supports of a bent piece are those under it that belong
+to its own layer or above (the lower layers are glued anyway).
+"""
+
+from __future__ import annotations
+
+import heapq
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Tolerance on heights (layers) when checking that pieces neither overlap nor float.
+EPS = 1e-4
+
+
+@dataclass(frozen=True)
+class Assembly:
+    order: tuple[str, ...]  # piece ids, in gluing order
+    supports: dict[str, tuple[str, ...]]  # bent piece id -> ids of its supports
+    max_gap: float  # largest empty space (layers) under any piece, < 1 when every sheet is supported
+    max_overlap: float  # largest overlap of two pieces (layers), 0 in a buildable stack
+
+
+def plan_assembly(pieces, stacks) -> Assembly:
+    """Gluing order and supports from the (coarse) piece maps of every layer.
+
+    Parameters
+    ----------
+    pieces : sequence of Piece
+        As from :func:`extract_layers`.
+    stacks : sequence of (level, role, piece map, local map)
+        Piece number (0 absent) and local height per pixel, for each layer and role.
+    """
+    index = {(p.layer, p.role, p.number): i for i, p in enumerate(pieces)}
+    if not stacks:
+        return Assembly((), {}, 0.0, 0.0)
+    shape = stacks[0][2].shape
+    k = len(stacks)
+    bottom = np.full((k, *shape), np.inf, dtype=np.float32)
+    gid = np.full((k, *shape), -1, dtype=np.int32)
+    for j, (level, role, plab, local) in enumerate(stacks):
+        present = plab > 0
+        bottom[j][present] = level + local[present]
+        lut = np.full(int(plab.max()) + 1, -1, dtype=np.int32)
+        for num in range(1, len(lut)):
+            lut[num] = index.get((level, role, num), -1)
+        gid[j] = lut[plab]
+    order = np.argsort(bottom, axis=0, kind="stable")
+    bottom = np.take_along_axis(bottom, order, axis=0)
+    gid = np.take_along_axis(gid, order, axis=0)
+    lower, upper = gid[:-1], gid[1:]
+    both = (lower >= 0) & (upper >= 0)
+    with np.errstate(invalid="ignore"):  # absent pieces sit at +inf
+        gap = bottom[1:] - (bottom[:-1] + 1)
+    max_overlap = float(max(0.0, -gap[both].min())) if both.any() else 0.0
+    first = gid[0] >= 0
+    floor_gap = float(bottom[0][first].max()) if first.any() else 0.0
+    max_gap = max(float(gap[both].max()) if both.any() else 0.0, floor_gap)
+    code = np.unique(lower[both].astype(np.int64) * len(pieces) + upper[both])
+    preds: dict[int, set[int]] = {i: set() for i in range(len(pieces))}
+    for c in code.tolist():
+        preds[c % len(pieces)].add(c // len(pieces))
+
+    def rank(i: int):
+        p = pieces[i]
+        return (p.layer, p.role != "support", p.bent, p.number)
+
+    indeg = {i: len(v) for i, v in preds.items()}
+    succ: dict[int, list[int]] = {i: [] for i in preds}
+    for i, v in preds.items():
+        for q in v:
+            succ[q].append(i)
+    heap = [(rank(i), i) for i, d in indeg.items() if d == 0]
+    heapq.heapify(heap)
+    out = []
+    while heap:
+        _, i = heapq.heappop(heap)
+        out.append(i)
+        for s in succ[i]:
+            indeg[s] -= 1
+            if indeg[s] == 0:
+                heapq.heappush(heap, (rank(s), s))
+    if len(out) != len(pieces):  # a cycle would mean pieces interlock: not buildable
+        raise ValueError("pieces rest on each other in a cycle; the layer stack is inconsistent")
+    supports = {}
+    for i, p in enumerate(pieces):
+        if p.bent:
+            under = [pieces[q] for q in preds[i] if pieces[q].layer >= p.layer or pieces[q].role == "support"]
+            supports[p.id] = tuple(q.id for q in sorted(under, key=lambda q: (q.layer, q.role, q.number)))
+    return Assembly(tuple(pieces[i].id for i in out), supports, max_gap, max_overlap)

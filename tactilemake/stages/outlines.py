@@ -1,0 +1,175 @@
+"""Cut outlines of a piece mask: traced, smoothed and simplified closed paths in mm."""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Smoothing of traced outlines, in pixels along the outline: removes pixel stair-steps.
+SMOOTH_PX = 1.0
+
+
+def signed_area(ring: np.ndarray) -> float:
+    """Shoelace area of an (n, 2) ring; positive when counter-clockwise in (x, y)."""
+    x, y = ring[:, 0], ring[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def _smooth(ring: np.ndarray, sigma_px: float) -> np.ndarray:
+    """Gaussian smoothing along a closed (n, 2) ring, by arc length."""
+    from scipy.ndimage import gaussian_filter1d
+
+    if sigma_px <= 0 or len(ring) < 8:
+        return ring
+    step = float(np.mean(np.linalg.norm(np.diff(ring, axis=0, append=ring[:1]), axis=1)))
+    sigma = sigma_px / max(step, 1e-9)
+    return np.column_stack([gaussian_filter1d(ring[:, i], sigma, mode="wrap") for i in range(2)])
+
+
+def trace_rings(
+    mask: np.ndarray, *, pixel_mm: float, origin: tuple[int, int] = (0, 0), tolerance_mm: float = 0.05,
+    smooth_px: float = SMOOTH_PX,
+) -> tuple[np.ndarray, list[np.ndarray]]:
+    """Outer ring and holes of a single 4-connected piece.
+
+    Parameters
+    ----------
+    mask : (h, w) bool ndarray
+        The piece; it must not touch the array edge (pad it).
+    pixel_mm : float
+        Pixel size.
+    origin : (row, col)
+        Image position of ``mask[0, 0]``.
+    tolerance_mm : float
+        Largest distance of the simplified path from the smoothed outline.
+    smooth_px : float
+        Gaussian smoothing along the outline, in pixels (0 keeps pixel steps).
+
+    Returns
+    -------
+    outer : (n, 2) float ndarray
+        (x, y) mm, counter-clockwise on screen (y down), not repeating its first point.
+    holes : list of (m, 2) float ndarray
+        Clockwise on screen.
+    """
+    from skimage.measure import approximate_polygon, find_contours
+
+    rings = []
+    for ring in find_contours(mask.astype(np.uint8), 0.5):  # (n, 2) (row, col), closed
+        if len(ring) < 4:
+            continue
+        xy = np.column_stack([(ring[:-1, 1] + origin[1] + 0.5) * pixel_mm,
+                              (ring[:-1, 0] + origin[0] + 0.5) * pixel_mm])
+        xy = _smooth(xy, smooth_px * pixel_mm)
+        closed = np.vstack([xy, xy[:1]])
+        simple = approximate_polygon(closed, tolerance_mm)[:-1] if tolerance_mm > 0 else xy
+        if len(simple) >= 3:
+            rings.append(simple)
+    if not rings:
+        raise ValueError("mask holds no piece")
+    areas = [signed_area(r) for r in rings]
+    outer_i = int(np.argmax(np.abs(areas)))
+    outer = rings[outer_i]
+    if signed_area(outer) > 0:  # y points down on screen: make it counter-clockwise there
+        outer = outer[::-1]
+    holes = []
+    for i, ring in enumerate(rings):
+        if i != outer_i:
+            holes.append(ring if signed_area(ring) > 0 else ring[::-1])
+    return outer, holes
+
+
+def label_spot(inside: np.ndarray, covered: np.ndarray, need_px: float) -> tuple[tuple[float, float] | None, float]:
+    """Best place for an engraved number: under the next layer if there is room, else anywhere.
+
+    Returns the (row, col) of the spot and the free radius (px) there.
+    """
+    from scipy import ndimage
+
+    step = 2 if inside.size > 40_000 else 1  # half resolution is plenty to place a label
+    best: tuple[tuple[float, float] | None, float] = (None, 0.0)
+    for region in (inside & covered, inside):
+        sub = region[::step, ::step]
+        if not sub.any():
+            continue
+        dist = ndimage.distance_transform_edt(np.pad(sub, 1))[1:-1, 1:-1]
+        r, c = np.unravel_index(int(np.argmax(dist)), dist.shape)
+        radius = float(dist[r, c]) * step - step
+        spot = (r * step + (step - 1) / 2, c * step + (step - 1) / 2)
+        if radius >= need_px:
+            return spot, radius
+        if radius > best[1]:
+            best = (spot, radius)
+    return best
+
+
+def trace_slits(
+    inside: np.ndarray, local: np.ndarray, step: float, *, pixel_mm: float, origin: tuple[int, int] = (0, 0),
+    tolerance_mm: float = 0.05, min_mm: float = 2.0,
+) -> list[np.ndarray]:
+    """Inner cuts of a piece: open paths along pixel edges where its local height jumps.
+
+    A jump that does not split a piece (it ends inside the piece) is still cut, so the
+    sheet can step up there.
+
+    Parameters
+    ----------
+    inside : (h, w) bool ndarray
+        The piece.
+    local : (h, w) float ndarray
+        Local height of the layer.
+    step : float
+        Height difference (layers) between neighbouring pixels that is cut.
+
+    Returns
+    -------
+    list of (n, 2) float ndarray
+        Polylines (x, y) in mm.
+    """
+    from skimage.measure import approximate_polygon
+
+    min_px = min_mm / pixel_mm
+    jh = inside[:, :-1] & inside[:, 1:] & (np.abs(local[:, :-1] - local[:, 1:]) >= step)
+    jv = inside[:-1, :] & inside[1:, :] & (np.abs(local[:-1, :] - local[1:, :]) >= step)
+    if not (jh.any() or jv.any()):
+        return []
+    # Each jump is one unit segment of the pixel-corner grid: (row, col) corner points.
+    r, c = np.nonzero(jh)
+    segs = [((a, b + 1), (a + 1, b + 1)) for a, b in zip(r.tolist(), c.tolist(), strict=True)]
+    r, c = np.nonzero(jv)
+    segs += [((a + 1, b), (a + 1, b + 1)) for a, b in zip(r.tolist(), c.tolist(), strict=True)]
+    at: dict[tuple[int, int], list[int]] = {}
+    for i, (p, q) in enumerate(segs):
+        at.setdefault(p, []).append(i)
+        at.setdefault(q, []).append(i)
+    used = [False] * len(segs)
+
+    def walk(start: tuple[int, int], i: int) -> list[tuple[int, int]]:
+        path = [start]
+        point = start
+        while True:
+            used[i] = True
+            p, q = segs[i]
+            point = q if p == point else p
+            path.append(point)
+            nxt = [j for j in at[point] if not used[j]]
+            if len(at[point]) != 2 or not nxt:  # stop at ends and junctions
+                return path
+            i = nxt[0]
+
+    lines = []
+    # Start at ends and junctions first, then close the remaining loops.
+    starts = sorted(p for p, ids in at.items() if len(ids) != 2)
+    for p in starts + sorted(at):
+        for i in at[p]:
+            if not used[i]:
+                lines.append(walk(p, i))
+    out = []
+    for line in lines:
+        if len(line) - 1 < min_px:  # a corner where a bend meets two heights, not a step to cut
+            continue
+        pts = np.array(line, dtype=float)
+        xy = np.column_stack([(pts[:, 1] + origin[1]) * pixel_mm, (pts[:, 0] + origin[0]) * pixel_mm])
+        if len(xy) > 2:
+            xy = approximate_polygon(xy, tolerance_mm)
+        out.append(xy)
+    return out
