@@ -33,6 +33,17 @@ class AreaTable:
     def labels(self):
         return read_npy(self.folder / "labels.npy")
 
+    def cut(self):
+        """(H, W) bool: black border pixels."""
+        import numpy as np
+
+        rows, cols = self.meta["shape"]
+        return (
+            np.unpackbits(read_npy(self.folder / "cut.npy"), count=rows * cols)
+            .reshape(rows, cols)
+            .astype(bool)
+        )
+
     def arrays(self):
         """(is_bend, group) per label, index 0 unused."""
         import numpy as np
@@ -90,6 +101,7 @@ def areas(job: Job) -> None:
             entry["at_mm"] = [round((c + 0.5) * drawing.pixel_mm, 2), round((r + 0.5) * drawing.pixel_mm, 2)]
         table.append(entry)
     write_npy(job.out_dir / "labels.npy", labels.astype(np.uint16 if n < 2**16 else np.int32))
+    write_npy(job.out_dir / "cut.npy", np.packbits(result.cut.ravel()))
     write_json(
         job.out_dir / "areas.json",
         {
@@ -120,12 +132,18 @@ def heights(job: Job) -> None:
             if gt != gs:
                 field = f"depth[{index}]"
                 if gt and gs:
-                    raise InputError(field, f"relation '{text}' crosses bend groups: {rel.target!r} and "
-                                     f"{rel.source!r} lie in different bends; relate areas of one bend only")
+                    raise InputError(
+                        field,
+                        f"relation '{text}' crosses bend groups: {rel.target!r} and "
+                        f"{rel.source!r} lie in different bends; relate areas of one bend only",
+                    )
                 bend, flat = (rel.target, rel.source) if gt else (rel.source, rel.target)
-                raise InputError(field, f"relation '{text}' joins bend area {bend!r} and flat area {flat!r}; "
-                                 "a bend takes its height from its neighbours, so relate flat areas to "
-                                 "flat areas and bend areas to areas of the same bend")
+                raise InputError(
+                    field,
+                    f"relation '{text}' joins bend area {bend!r} and flat area {flat!r}; "
+                    "a bend takes its height from its neighbours, so relate flat areas to "
+                    "flat areas and bend areas to areas of the same bend",
+                )
             relations.append(rel)
     floors = {n: f for n, f in v["floors"].items() if not kind[n]}
     solved = solve_heights(list(v["floors"]), relations, floors=floors)
@@ -136,27 +154,52 @@ def heights(job: Job) -> None:
 
 
 def relief(job: Job) -> None:
-    from tactilemake.stages.bends import BendSetting, interpolate_bends
+    import numpy as np
+
+    from tactilemake.stages.bends import MIN_CONTACT_MM, BendSetting, interpolate_bends
 
     table = AreaTable(job.input_dir("areas"))
     solved = read_json(job.input_dir("heights") / "heights.json")
     is_bend, group = table.arrays()
-    settings: dict[int, BendSetting] = {}
-    origin: dict[int, str] = {}
+    # Settings may be given on any area of a bend; where given twice they must agree.
+    chosen: dict[int, dict[str, tuple[Any, str]]] = {}
     for name, bend in job.values["bends"].items():
         k = table.names.index(name) + 1
         if not is_bend[k]:
             continue
-        g, setting = int(group[k]), BendSetting(t=bend["t"], planar=bend["planar"])
-        if g in settings and settings[g] != setting:
-            raise InputError(f"areas.{name}", f"bend settings of {name!r} differ from those of {origin[g]!r}, "
-                             "which lies in the same bend; give them once")
-        settings[g], origin[g] = setting, name
+        mine = chosen.setdefault(int(group[k]), {})
+        for key in ("t", "planar"):
+            if bend[key] is None:
+                continue
+            if key in mine and mine[key][0] != bend[key]:
+                raise InputError(
+                    f"areas.{name}",
+                    f"bend {key} {bend[key]!r} of {name!r} differs from "
+                    f"{mine[key][0]!r} given on {mine[key][1]!r}, which lies in the same bend",
+                )
+            mine[key] = (bend[key], name)
+    settings = {
+        g: BendSetting(
+            t=float(v["t"][0]) if "t" in v else 1.0, planar=bool(v["planar"][0]) if "planar" in v else False
+        )
+        for g, v in chosen.items()
+    }
     heights = table.height_table(solved["heights"])
-    surface = interpolate_bends(table.labels(), heights, is_bend, group, settings=settings, names=table.names)
+    surface = interpolate_bends(
+        table.labels(),
+        heights,
+        is_bend,
+        group,
+        settings=settings,
+        cut=table.cut(),
+        names=table.names,
+        min_contact_px=int(np.ceil(MIN_CONTACT_MM / table.pixel_mm)),
+    )
     write_npy(job.out_dir / "relief.npy", surface)
-    write_json(job.out_dir / "relief.json", {"key": job.key([table.key, solved["key"]]),
-                                             "max_height": float(surface.max())})
+    write_json(
+        job.out_dir / "relief.json",
+        {"key": job.key([table.key, solved["key"]]), "max_height": float(surface.max())},
+    )
 
 
 # -- layers -------------------------------------------------------------------------------------------
@@ -180,8 +223,16 @@ def layers(job: Job) -> None:
     is_bend, group = table.arrays()
     heights = table.height_table(solved["heights"])
     result = extract_layers(
-        labels, surface, heights, is_bend=is_bend, group=group, pixel_mm=table.pixel_mm,
-        simplify_mm=job.params["simplify_mm"], label_mm=job.params["label_mm"], names=table.names,
+        labels,
+        surface,
+        heights,
+        is_bend=is_bend,
+        group=group,
+        cut=table.cut(),
+        pixel_mm=table.pixel_mm,
+        simplify_mm=job.params["simplify_mm"],
+        label_mm=job.params["label_mm"],
+        names=table.names,
     )
     assembly = plan_assembly(result.pieces, result.stacks)
     # Built-in verification: the stacked layers must give back the solved relief.
@@ -190,40 +241,62 @@ def layers(job: Job) -> None:
     flat_err = float(err[~bend_px].max()) if (~bend_px).any() else 0.0
     bend_err = float(err[bend_px].max()) if bend_px.any() else 0.0
     if flat_err > 0 or bend_err > 1 or assembly.max_overlap > EPS or assembly.max_gap >= 1:
-        raise StageError(job.task, f"re-stacking the layers does not reproduce the relief (flat error "
-                         f"{flat_err}, bend error {bend_err:.3f}, overlap {assembly.max_overlap:.3f}, "
-                         f"gap {assembly.max_gap:.3f} layers); this is a bug, please report it")
+        raise StageError(
+            job.task,
+            f"re-stacking the layers does not reproduce the relief (flat error "
+            f"{flat_err}, bend error {bend_err:.3f}, overlap {assembly.max_overlap:.3f}, "
+            f"gap {assembly.max_gap:.3f} layers); this is a bug, please report it",
+        )
     names = ["(border)", *table.names]
-    groups = [{"areas": [names[k] for k in g.labels], "base_layer": g.base,
-               "candidates": list(g.candidates)} for g in result.groups]
-    write_json(job.out_dir / "layers.json", {
-        "key": job.key([table.key, solved["key"], rel_meta["key"]]),
-        "width_mm": table.meta["width_mm"],
-        "height_mm": table.meta["height_mm"],
-        "bend_groups": groups,
-        "order": list(assembly.order),
-        "verify": {"flat_max_error_layers": flat_err, "bend_max_error_layers": round(bend_err, 6),
-                   "max_gap_layers": round(assembly.max_gap, 4),
-                   "max_overlap_layers": round(assembly.max_overlap, 6)},
-        "unnamed": [{"name": a["name"], "at_mm": a["at_mm"], "area_mm2": a["area_mm2"]}
-                    for a in table.meta["labels"] if "at_mm" in a],
-        "pieces": [
-            {
-                "id": p.id, "layer": p.layer, "role": p.role, "bent": p.bent,
-                "local_layers": [round(p.local_range[0], 3), round(p.local_range[1], 3)],
-                "supports": list(assembly.supports.get(p.id, ())),
-                "areas": [names[a] for a in p.areas],
-                "area_mm2": round(p.area_mm2, 2),
-                "label": None if p.label_xy is None else {
-                    "text": p.id, "x_mm": round(float(p.label_xy[0]), 3),
-                    "y_mm": round(float(p.label_xy[1]), 3), "height_mm": round(p.label_mm, 2)},
-                "outer": _ring(p.outer),
-                "holes": [_ring(h) for h in p.holes],
-                "slits": [_ring(s) for s in p.slits],
-            }
-            for p in result.pieces
-        ],
-    })
+    groups = [
+        {"areas": [names[k] for k in g.labels], "base_layer": g.base, "candidates": list(g.candidates)}
+        for g in result.groups
+    ]
+    write_json(
+        job.out_dir / "layers.json",
+        {
+            "key": job.key([table.key, solved["key"], rel_meta["key"]]),
+            "width_mm": table.meta["width_mm"],
+            "height_mm": table.meta["height_mm"],
+            "bend_groups": groups,
+            "order": list(assembly.order),
+            "verify": {
+                "flat_max_error_layers": flat_err,
+                "bend_max_error_layers": round(bend_err, 6),
+                "max_gap_layers": round(assembly.max_gap, 4),
+                "max_overlap_layers": round(assembly.max_overlap, 6),
+            },
+            "unnamed": [
+                {"name": a["name"], "at_mm": a["at_mm"], "area_mm2": a["area_mm2"]}
+                for a in table.meta["labels"]
+                if "at_mm" in a
+            ],
+            "pieces": [
+                {
+                    "id": p.id,
+                    "layer": p.layer,
+                    "role": p.role,
+                    "bent": p.bent,
+                    "local_layers": [round(p.local_range[0], 3), round(p.local_range[1], 3)],
+                    "supports": list(assembly.supports.get(p.id, ())),
+                    "areas": [names[a] for a in p.areas],
+                    "area_mm2": round(p.area_mm2, 2),
+                    "label": None
+                    if p.label_xy is None
+                    else {
+                        "text": p.id,
+                        "x_mm": round(float(p.label_xy[0]), 3),
+                        "y_mm": round(float(p.label_xy[1]), 3),
+                        "height_mm": round(p.label_mm, 2),
+                    },
+                    "outer": _ring(p.outer),
+                    "holes": [_ring(h) for h in p.holes],
+                    "slits": [_ring(s) for s in p.slits],
+                }
+                for p in result.pieces
+            ],
+        },
+    )
 
 
 def read_pieces(folder: Path) -> dict[str, Any]:
@@ -273,11 +346,14 @@ def layer_svgs(job: Job) -> None:
         wanted.add(name)
         what = "layer" if role == "main" else "support layer"
         svg = document(
-            width_mm=data["width_mm"], height_mm=data["height_mm"],
+            width_mm=data["width_mm"],
+            height_mm=data["height_mm"],
             title=f"{job.values['title']}: {what} {layer}",
             metadata={**job.metadata(key), "layer": str(layer), "role": role, "pieces": str(len(pieces))},
-            cuts=cuts, engravings=engravings,
-            cut_stroke_mm=job.params["cut_stroke_mm"], engrave_stroke_mm=job.params["engrave_stroke_mm"],
+            cuts=cuts,
+            engravings=engravings,
+            cut_stroke_mm=job.params["cut_stroke_mm"],
+            engrave_stroke_mm=job.params["engrave_stroke_mm"],
         )
         write_text(folder / name, svg)
     for stale in folder.glob("layer-*.svg"):
@@ -302,11 +378,17 @@ def preview(job: Job) -> None:
         size = (max(1, round(image.shape[1] * f)), max(1, round(image.shape[0] * f)))
         image = np.asarray(Image.fromarray(image).resize(size, Image.Resampling.NEAREST))
     key = job.key([meta["key"]])
-    write_bytes(job.out_dir / "preview.png", png_bytes(image, {
-        "Title": f"{job.spec} height map",
-        "Software": "tactilemake",
-        **{f"tactilemake:{k}": v for k, v in job.metadata(key).items()},
-    }))
+    write_bytes(
+        job.out_dir / "preview.png",
+        png_bytes(
+            image,
+            {
+                "Title": f"{job.spec} height map",
+                "Software": "tactilemake",
+                **{f"tactilemake:{k}": v for k, v in job.metadata(key).items()},
+            },
+        ),
+    )
 
 
 def manifest(job: Job) -> None:
@@ -316,30 +398,39 @@ def manifest(job: Job) -> None:
     layers_out = []
     for layer, role in sheet_names(data["pieces"]):
         pieces = [q for q in data["pieces"] if q["layer"] == layer and q["role"] == role]
-        layers_out.append({
-            "layer": layer, "role": role,
-            "file": f"layers/{layer_file(layer, role)}",
-            "top_mm": round((layer + 1) * p["layer_mm"], 3),
-            "pieces": len(pieces),
-            "bent_pieces": [q["id"] for q in pieces if q["bent"]],
-            "unlabelled_pieces": [q["id"] for q in pieces if not q["label"]],
-            "areas": sorted({a for q in pieces for a in q["areas"]}),
-        })
+        layers_out.append(
+            {
+                "layer": layer,
+                "role": role,
+                "file": f"layers/{layer_file(layer, role)}",
+                "top_mm": round((layer + 1) * p["layer_mm"], 3),
+                "pieces": len(pieces),
+                "bent_pieces": [q["id"] for q in pieces if q["bent"]],
+                "unlabelled_pieces": [q["id"] for q in pieces if not q["label"]],
+                "areas": sorted({a for q in pieces for a in q["areas"]}),
+            }
+        )
     v = job.values
     levels = {q["layer"] for q in data["pieces"]}
-    write_json(job.out_dir / "manifest.json", {
-        "spec": job.spec, "title": v["title"], "artist": v["artist"], "year": v["year"],
-        "kind": "layered-depth-diagram",
-        "generator": job.metadata("")["generator"],
-        "inputs_sha256": job.key([data["key"]]),
-        "size_mm": [data["width_mm"], data["height_mm"]],
-        "layer_mm": p["layer_mm"],
-        "total_height_mm": round(len(levels) * p["layer_mm"], 3),
-        "pieces": len(data["pieces"]),
-        "heights": solved,
-        "bend_groups": data["bend_groups"],
-        "unnamed_areas": data["unnamed"],
-        "verify": data["verify"],
-        "gluing_order": data["order"],
-        "layers": layers_out,
-    })
+    write_json(
+        job.out_dir / "manifest.json",
+        {
+            "spec": job.spec,
+            "title": v["title"],
+            "artist": v["artist"],
+            "year": v["year"],
+            "kind": "layered-depth-diagram",
+            "generator": job.metadata("")["generator"],
+            "inputs_sha256": job.key([data["key"]]),
+            "size_mm": [data["width_mm"], data["height_mm"]],
+            "layer_mm": p["layer_mm"],
+            "total_height_mm": round(len(levels) * p["layer_mm"], 3),
+            "pieces": len(data["pieces"]),
+            "heights": solved,
+            "bend_groups": data["bend_groups"],
+            "unnamed_areas": data["unnamed"],
+            "verify": data["verify"],
+            "gluing_order": data["order"],
+            "layers": layers_out,
+        },
+    )

@@ -8,9 +8,12 @@ the spec values and parameters that stage reads, plus its upstream configuration
 from __future__ import annotations
 
 import glob
+import hashlib
 import importlib
 import os
 from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
 from typing import Any
 
 from tactilemake.build import paths
@@ -22,8 +25,25 @@ from tactilemake.spec.model import SpecFile
 
 #: Bump a stage's number when its output changes for the same inputs.
 STAGE_VERSIONS = {
-    "areas": 2, "heights": 2, "relief": 1, "layers": 2, "layer-svgs": 2, "preview": 2, "manifest": 2,
+    "areas": 2,
+    "heights": 2,
+    "relief": 1,
+    "layers": 2,
+    "layer-svgs": 2,
+    "preview": 2,
+    "manifest": 2,
 }
+
+
+@lru_cache(maxsize=1)
+def code_digest() -> str:
+    """Hash of tactilemake's own source: a changed stage must not leave stale outputs."""
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")) + sorted(root.rglob("*.yaml")):
+        h.update(str(path.relative_to(root)).encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()
 
 
 @dataclass(frozen=True)
@@ -55,6 +75,7 @@ def plan_spec(spec: SpecFile, recipes: RecipeSet) -> list[PlannedTask]:
             config = {
                 "stage": info.name,
                 "version": STAGE_VERSIONS[info.name],
+                "code": code_digest(),
                 "format": step.format,
                 "params": stage_params,
                 "values": values,

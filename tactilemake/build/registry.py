@@ -80,7 +80,7 @@ STAGES: dict[str, StageInfo] = {
             params={"merge_below_mm2": float},
             spec_values=_edge_values,
             spec_files=lambda spec: [str(spec.resolve(spec.model.source.edges))],
-            targets=("labels.npy", "areas.json"),
+            targets=("labels.npy", "cut.npy", "areas.json"),
         ),
         StageInfo(
             "heights",

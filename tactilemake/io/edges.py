@@ -6,8 +6,12 @@ Every pixel is one of four states, drawn in four colours:
     cyan   bend interior     red    bend border (separates areas inside a bend, keeps it whole)
 
 A PNG uses these colours directly (a grey image has only white and black). In an SVG,
-strokes are borders (red strokes, or class "bend-border", are bend borders) and shapes
-filled cyan (or of class "bend") are bend interiors.
+strokes are borders (red strokes, or class "bend-border", are bend borders; a later stroke
+wins where two cross, as on screen) and shapes filled cyan (or of class "bend") are bend
+interiors.
+
+A bend bends only between the flat areas it touches directly (cyan against white, or across
+a red line): a black border around a bend is a cut, not a seam.
 """
 
 from __future__ import annotations
@@ -205,9 +209,8 @@ def read_svg_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
         for line in _subpaths(se.Path(element), scale):
             pix = _polyline_pixels(line)
             keep = (pix[:, 0] >= 0) & (pix[:, 0] < cols) & (pix[:, 1] >= 0) & (pix[:, 1] < rows)
-            hit = state[pix[keep, 1], pix[keep, 0]]
-            # A black border wins over a red one where both are drawn.
-            state[pix[keep, 1], pix[keep, 0]] = np.where(hit == BORDER, BORDER, kind)
+            # Painter's order, as the SVG shows it: a red stroke drawn over a black one is a seam.
+            state[pix[keep, 1], pix[keep, 0]] = kind
     # User units -> raster pixels, through the viewBox.
     vb = svg.viewbox
     if vb is not None and vb.width:

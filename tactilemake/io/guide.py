@@ -38,7 +38,7 @@ LAYER_MM = 8.0
 TITLE_MM = 5.0
 HEADING_MM = 4.0
 #: Longest line of the gluing-order list before a bent piece's supports wrap, mm.
-ENTRY_MAX_MM = 78.0
+ENTRY_MAX_MM = 72.0
 #: Creation date written into every PDF, so that the same pages give the same bytes.
 PDF_DATE = "2000-01-01T00:00:00Z"
 
@@ -54,8 +54,8 @@ STYLES = {
 LEGEND = {
     "below": "Layer below (already glued)",
     "main": "Flat piece",
-    "support": "Support: glue before its bent sheet",
-    "bent": "Bent sheet: bends over its supports",
+    "support": "Support under a bent sheet",
+    "bent": "Bent sheet over its supports",
 }
 
 
@@ -100,26 +100,25 @@ def _check_pieces(pieces: Sequence[GuidePiece], name: str) -> None:
                 raise ValueError(f"{where}: ring has non-finite coordinates")
         if p.supports and not p.bent:
             raise ValueError(f"{where}: only a bent piece has supports, got supports={p.supports}")
-    for i, p in enumerate(pieces):
-        for s in p.supports:
-            if s not in seen or s == p.id:
-                raise ValueError(
-                    f"{name}[{i}] ({p.id!r}): unknown support {s!r} (known: {', '.join(sorted(seen))})"
-                )
+        if len(set(p.supports)) != len(p.supports):
+            raise ValueError(f"{where}: a support is named twice in supports={p.supports}")
+        if p.id in p.supports:
+            raise ValueError(f"{where}: a piece cannot support itself, got supports={p.supports}")
 
 
 def gluing_order(pieces: Sequence[GuidePiece]) -> list[str]:
     """Ids of one layer's pieces in gluing order: supports first, then main pieces, each by id.
 
     A bent piece always comes after all of its supports (even when a support is itself bent).
-    Raises ValueError on unknown supports or supports that depend on each other in a cycle.
+    A support that is not among ``pieces`` belongs to an earlier layer, glued already.
+    Raises ValueError on supports that depend on each other in a cycle.
     """
     _check_pieces(pieces, "pieces")
     by_id = {p.id: p for p in pieces}
-    waiting = {p.id: set(p.supports) for p in pieces}
+    waiting = {p.id: {s for s in p.supports if s in by_id} for p in pieces}
     carries: dict[str, list[str]] = {p.id: [] for p in pieces}
     for p in pieces:
-        for s in p.supports:
+        for s in waiting[p.id]:
             carries[s].append(p.id)
 
     def key(pid: str) -> tuple[int, tuple[tuple[int, int, str], ...], str]:
@@ -151,7 +150,7 @@ def _check_order(pieces: Sequence[GuidePiece], order: Sequence[str]) -> None:
     pos = {pid: k for k, pid in enumerate(order)}
     for p in pieces:
         for s in p.supports:
-            if pos[s] > pos[p.id]:
+            if s in pos and pos[s] > pos[p.id]:
                 raise ValueError(f"order: bent piece {p.id!r} comes before its support {s!r}")
 
 
@@ -165,18 +164,31 @@ def _f(v: float) -> str:
 
 
 def _text_width(text: str, size_mm: float, *, bold: bool = False) -> float:
-    """Generous advance width of ``text`` in a sans-serif font (DejaVu Sans is among the widest)."""
+    """Advance width of ``text`` in DejaVu Sans, among the widest sans-serif fonts, rounded up."""
     em = 0.0
     for ch in text:
-        if ch in ".,:;!|'ilj ":
-            em += 0.33
+        if ch in ".,:;!|'ijl ":
+            em += 0.32
+        elif ch in "frt()*":
+            em += 0.44
         elif ch in "mwMW":
-            em += 0.95
+            em += 0.98
         elif ch.isupper():
-            em += 0.74
-        else:
+            em += 0.75
+        elif ch.isdigit():
             em += 0.64
-    return em * size_mm * (1.08 if bold else 1.0)
+        else:
+            em += 0.62
+    return em * size_mm * (1.12 if bold else 1.0)
+
+
+def _shorten(text: str, size_mm: float, max_mm: float) -> str:
+    """``text``, cut short with an ellipsis if it is wider than ``max_mm``."""
+    if _text_width(text, size_mm) <= max_mm:
+        return text
+    while text and _text_width(text + "…", size_mm) > max_mm:
+        text = text[:-1]
+    return text.rstrip() + "…"
 
 
 def _text(
@@ -219,7 +231,7 @@ def _swatch(x: float, y: float, w: float, h: float, kind: str) -> str:
 
 @dataclass(frozen=True)
 class _Row:
-    kind: str  # "legend", "heading", "entry" or "note"
+    kind: str  # "legend", "heading" or "entry"
     height: float
     width: float
     piece_kind: str = ""
@@ -233,6 +245,10 @@ NUMBER_MM = 7.5  # room for "99." before an entry's swatch
 ENTRY_TEXT_X = NUMBER_MM + 5.5
 
 
+STAR = " *"  # after the entry of a piece whose id is not in the drawing
+NOTE = "* too small to label in the drawing"
+
+
 def _entry_lines(p: GuidePiece, carried_by: list[str], unlabelled: bool) -> tuple[str, ...]:
     if p.bent and p.supports:
         words = [f"{p.id} bent over"] + [f"{s}," for s in p.supports[:-1]] + [p.supports[-1]]
@@ -244,46 +260,59 @@ def _entry_lines(p: GuidePiece, carried_by: list[str], unlabelled: bool) -> tupl
         words = [f"{p.id} support"]
     else:
         words = [p.id]
-    if unlabelled:
-        words[-1] += " *"
+    # Wrapped as if starred, so that an entry takes the same room with or without its star.
+    words[-1] += STAR
     lines: list[str] = []
     for w in words:
         if lines and _text_width(f"{lines[-1]} {w}", TEXT_MM) <= ENTRY_MAX_MM - ENTRY_TEXT_X:
             lines[-1] = f"{lines[-1]} {w}"
         else:
             lines.append(w)
+    if not unlabelled:
+        lines[-1] = lines[-1].removesuffix(STAR)
     return tuple(lines)
 
 
 def _panel_rows(
-    pieces: Sequence[GuidePiece], order: Sequence[str], kinds: Sequence[str], unlabelled: set[str]
+    pieces: Sequence[GuidePiece], order: Sequence[str], kinds: Sequence[str], unlabelled: set[str] | None
 ) -> list[_Row]:
+    """Legend, heading and one entry per piece.
+
+    ``unlabelled`` None lays out for the worst case: the sizes are never smaller than for any set
+    of ids left out of the drawing, so a layout made with None fits the final rows.
+    """
     rows = [
         _Row("legend", 6.0, 10.0 + _text_width(LEGEND[k], TEXT_MM), piece_kind=k, lines=(LEGEND[k],))
         for k in kinds
     ]
-    rows.append(_Row("heading", 9.0 if rows else 6.5, _text_width("Gluing order", HEADING_MM, bold=True)))
+    # Under the heading, a line explains the stars. The layout has room for it; it goes, and
+    # the column grows shorter, when every id is in the drawing.
+    note = NOTE if unlabelled is None or unlabelled else ""
+    head_w = max(_text_width("Gluing order", HEADING_MM, bold=True), _text_width(NOTE, TEXT_MM))
+    head_h = (9.0 if rows else 6.5) + (LINE_MM if note else 0.0)
+    rows.append(_Row("heading", head_h, head_w, lines=(note,)))
     by_id = {p.id: p for p in pieces}
     carried_by: dict[str, list[str]] = {pid: [] for pid in order}
     for pid in order:
         for s in by_id[pid].supports:
-            carried_by[s].append(pid)
+            if s in carried_by:
+                carried_by[s].append(pid)
     for n, pid in enumerate(order, start=1):
         p = by_id[pid]
-        lines = _entry_lines(p, carried_by[pid], pid in unlabelled)
-        width = ENTRY_TEXT_X + max(_text_width(t, TEXT_MM, bold=(i == 0)) for i, t in enumerate(lines))
+        lines = _entry_lines(p, carried_by[pid], unlabelled is not None and pid in unlabelled)
+        starred = (*lines[:-1], lines[-1].removesuffix(STAR) + STAR)
+        width = ENTRY_TEXT_X + max(_text_width(t, TEXT_MM, bold=(i == 0)) for i, t in enumerate(starred))
         rows.append(_Row("entry", LINE_MM * len(lines), width, p.kind, f"{n}.", pid, lines))
-    if unlabelled:
-        note = "* too small to label in the drawing"
-        rows.append(_Row("note", LINE_MM + 1.5, _text_width(note, TEXT_MM), lines=(note,)))
     return rows
 
 
 def _columns(rows: Sequence[_Row], max_h: float) -> list[list[_Row]]:
+    """Rows flowed into columns at most ``max_h`` tall; a heading stays with the row after it."""
     cols: list[list[_Row]] = [[]]
     used = 0.0
-    for r in rows:
-        if cols[-1] and used + r.height > max_h:
+    for i, r in enumerate(rows):
+        need = r.height + (rows[i + 1].height if r.kind == "heading" and i + 1 < len(rows) else 0.0)
+        if cols[-1] and used + need > max_h:
             cols.append([])
             used = 0.0
         cols[-1].append(r)
@@ -308,8 +337,10 @@ def _panel_svg(cols: Sequence[Sequence[_Row]], x0: float, y0: float) -> list[str
                 out.append(_swatch(x, y, 7.0, 4.2, r.piece_kind))
                 out.append(_text(x + 10.0, y + 3.4, r.lines[0], TEXT_MM))
             elif r.kind == "heading":
-                top = y + r.height - 6.5
+                top = y + r.height - 6.5 - (LINE_MM if r.lines[0] else 0.0)
                 out.append(_text(x, top + HEADING_MM, "Gluing order", HEADING_MM, bold=True))
+                if r.lines[0]:
+                    out.append(_text(x, top + HEADING_MM + LINE_MM, r.lines[0], TEXT_MM, fill=MUTED))
             elif r.kind == "entry":
                 base = y + TEXT_MM
                 out.append(_text(x + NUMBER_MM - 1.2, base, r.number, TEXT_MM, anchor="end", fill=MUTED))
@@ -322,8 +353,6 @@ def _panel_svg(cols: Sequence[Sequence[_Row]], x0: float, y0: float) -> list[str
                 )
                 for k, line in enumerate(r.lines[1:], start=1):
                     out.append(_text(x + ENTRY_TEXT_X + 3.0, base + k * LINE_MM, line, TEXT_MM))
-            else:
-                out.append(_text(x, y + 1.5 + TEXT_MM, r.lines[0], TEXT_MM, fill=MUTED))
             y += r.height
         x += max(r.width for r in col) + COLUMN_GAP_MM
     out.append("</g>")
@@ -354,9 +383,10 @@ def _layout(
     x0, y0, x1, y1 = content
     gap = 8.0
     options: list[tuple[bool, list[list[_Row]]]] = [(True, _columns(rows, y1 - y0))]
-    tallest = max(r.height for r in rows)
-    max_h = max(40.0, tallest)
-    while max_h <= 0.6 * (y1 - y0):
+    # Below the drawing, the first column holds at least the legend, the heading and one entry.
+    first = next((i for i, r in enumerate(rows) if r.kind == "entry"), len(rows) - 1)
+    max_h = max(max(r.height for r in rows), sum(r.height for r in rows[: first + 1]))
+    while max_h <= 0.75 * (y1 - y0):
         cols = _columns(rows, max_h)
         if _columns_width(cols) <= x1 - x0:
             options.append((False, cols))
@@ -433,8 +463,8 @@ def _place_labels(
     Ids go inside their pieces first; only then do the pieces too small for theirs get a label
     outside, on a leader line, in the emptiest spot nearby.
     """
-    from shapely.geometry import Point, box
-    from shapely.ops import polylabel, unary_union
+    from shapely.geometry import LineString, Point, box
+    from shapely.ops import nearest_points, polylabel, unary_union
 
     placed: list[BaseGeometry] = []
     labels: dict[str, _Label] = {}
@@ -464,12 +494,13 @@ def _place_labels(
 
     layer = unary_union(list(polys.values()))
     bounds = box(*area)
+    leaders: list[BaseGeometry] = []
     for pid in order:
         if pid in labels or pid not in centres:
             continue
         centre = centres[pid]
         reach = math.sqrt(polys[pid].area / math.pi)
-        best: tuple[float, float, float, BaseGeometry] | None = None
+        best: tuple[float, float, float, BaseGeometry, BaseGeometry] | None = None
         for r in (6.0, 10.0, 15.0, 22.0):
             for k in range(16):
                 a = math.tau * k / 16
@@ -477,13 +508,17 @@ def _place_labels(
                 b = _label_box(cx, cy, pid, LABEL_MM)
                 if not bounds.contains(b) or any(b.intersects(o) for o in placed):
                     continue
+                line = LineString([centre, nearest_points(b.exterior, centre)[0]])
+                if any(line.intersects(o) for o in placed) or any(line.intersects(o) for o in leaders):
+                    continue  # a leader that crosses a label or another leader misleads
                 # Covering other pieces costs more than a longer leader line.
                 cost = b.intersection(layer).area / b.area * 50.0 + r
                 if best is None or cost < best[0]:
-                    best = (cost, cx, cy, b)
+                    best = (cost, cx, cy, b, line)
         if best is not None:
             labels[pid] = _Label(pid, best[1], best[2], LABEL_MM, anchor=(centre.x, centre.y))
             placed.append(best[3])
+            leaders.append(best[4])
     return labels
 
 
@@ -545,7 +580,8 @@ def guide_page_svg(
     below : list of GuidePiece
         Pieces of the layer underneath, drawn as grey outlines (empty for layer 0).
     pieces : list of GuidePiece
-        This layer's pieces; ids unique, supports of bent pieces among them.
+        This layer's pieces, ids unique. A bent piece's supports are usually among them; one that
+        is not is taken to be on an earlier layer (named in the list, not ordered).
     order : list of str
         Every id of ``pieces`` once, in gluing order, each bent piece after its supports
         (see :func:`gluing_order`).
@@ -581,6 +617,7 @@ def guide_page_svg(
     top = rule_y + 6.0
     bottom = page_h - MARGIN_MM
     layer_text = f"Layer {layer}"
+    title_x = x_left + _text_width(layer_text, LAYER_MM, bold=True) + 4.0
     n_sup = sum(p.role == "support" for p in pieces)
     n_bent = sum(p.bent for p in pieces)
     counts = [f"{len(pieces)} piece{'s' * (len(pieces) != 1)}"]
@@ -591,33 +628,30 @@ def guide_page_svg(
     where = f"glue onto layer {layer - 1}" if below else ("base sheet" if layer == 0 else "")
     subtitle = " · ".join([s for s in (where, ", ".join(counts)) if s])
 
-    # Legend and gluing order, first with every id labelled; relaid if some id does not fit.
+    # The list is laid out before the labels with room for the worst case, so one layout serves.
     present = {p.kind for p in pieces} | ({"below"} if below else set())
     kinds = [k for k in ("below", "main", "support", "bent") if k in present]
-    landscape = page_w >= page_h
-    unlabelled: set[str] = set()
-    for _attempt in range(2):
-        rows = _panel_rows(pieces, order, kinds, unlabelled)
-        lay = _layout(rows, (x_left, top, x_right, bottom), width_mm, height_mm, prefer_side=landscape)
-        if lay is None:
-            raise ValueError(
-                f"page_mm {page_mm} leaves no room for the drawing beside a list of {len(order)} pieces"
-            )
-        cols, panel_xy, draw, s, (ox, oy) = lay
+    rows = _panel_rows(pieces, order, kinds, None)
+    lay = _layout(rows, (x_left, top, x_right, bottom), width_mm, height_mm, prefer_side=page_w >= page_h)
+    if lay is None:
+        raise ValueError(
+            f"page_mm {page_mm} leaves no room for the drawing beside a list of {len(order)} pieces"
+        )
+    cols, panel_xy, draw, s, (ox, oy) = lay
 
-        def page(ring: np.ndarray, s: float = s, ox: float = ox, oy: float = oy) -> np.ndarray:
-            return np.asarray(ring, dtype=float) * s + (ox, oy)  # (n, 2) page mm
+    def page(ring: np.ndarray) -> np.ndarray:
+        return np.asarray(ring, dtype=float) * s + (ox, oy)  # (n, 2) page mm
 
-        polys = {p.id: _polygon([page(r) for r in (p.outer, *p.holes)]) for p in pieces}
-        preferred = {
-            p.id: None if p.label_xy is None else tuple(page(np.array([p.label_xy]))[0]) for p in pieces
-        }
-        covers = {p.id: unary_union([polys[t] for t in p.supports]) for p in pieces if p.bent and p.supports}
-        labels = _place_labels(polys, order, preferred, covers, draw)
-        missing = {pid for pid in order if pid not in labels}
-        if missing == unlabelled:
-            break
-        unlabelled = missing
+    polys = {p.id: _polygon([page(r) for r in (p.outer, *p.holes)]) for p in pieces}
+    preferred = {p.id: None if p.label_xy is None else tuple(page(np.array([p.label_xy]))[0]) for p in pieces}
+    covers = {
+        p.id: unary_union([polys[t] for t in p.supports if t in polys])
+        for p in pieces
+        if p.bent and p.supports
+    }
+    labels = _place_labels(polys, order, preferred, covers, draw)
+    final = iter(_panel_rows(pieces, order, kinds, {pid for pid in order if pid not in labels}))
+    cols = [[next(final) for _ in col] for col in cols]
 
     out = [
         '<?xml version="1.0" encoding="UTF-8"?>',
@@ -633,7 +667,7 @@ def guide_page_svg(
         f'<rect width="{_f(page_w)}" height="{_f(page_h)}" fill="#ffffff"/>',
         '<g id="title">',
         _text(x_left, base1, layer_text, LAYER_MM, bold=True),
-        _text(x_left + _text_width(layer_text, LAYER_MM, bold=True) + 4.0, base1, title, TITLE_MM),
+        _text(title_x, base1, _shorten(title, TITLE_MM, x_right - title_x), TITLE_MM),
         _text(x_left, base2, subtitle, SUBTITLE_MM, fill=MUTED),
         _text(
             x_right,

@@ -127,7 +127,9 @@ def pydantic_problems(
         # pydantic counts only the valid items of a sequence, so one bad output also reads
         # "should have at least 1 item ... not 0"; the item's own error is the real one.
         n = len(err["loc"])
-        if err["type"] == "too_short" and any(len(o["loc"]) > n and o["loc"][:n] == err["loc"] for o in errors):
+        if err["type"] == "too_short" and any(
+            len(o["loc"]) > n and o["loc"][:n] == err["loc"] for o in errors
+        ):
             continue
         loc = _clean_loc(err, doc.data)
         allowed = None

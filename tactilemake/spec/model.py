@@ -28,8 +28,10 @@ class Frozen(BaseModel):
 class Bend(Frozen):
     """How a bend area interpolates between its neighbours (Reichinger et al. 2011, 4.3)."""
 
-    t: float = Field(1.0, gt=0)  # inverse-distance power: 1 linear, > 1 C1-continuous seams
-    planar: bool = False  # fit one plane through the surrounding pixels instead
+    #: Inverse-distance power: 1 linear (the default), > 1 C1-continuous seams.
+    t: float | None = Field(None, gt=0)
+    #: Fit one plane through the surrounding pixels instead.
+    planar: bool | None = None
 
     @model_validator(mode="before")
     @classmethod

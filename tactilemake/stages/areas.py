@@ -29,6 +29,7 @@ class Areas:
     names: tuple[str, ...]  # names[k - 1] is label k for named areas
     unnamed: tuple[tuple[int, int, int], ...]  # (label, row, col) of a pixel in each unnamed area
     bend: np.ndarray  # (n_labels + 1,) bool: the label is a bend area
+    cut: np.ndarray  # (H, W) bool: black border pixels, across which nothing is continuous
     group: np.ndarray  # (n_labels + 1,) int32: bend group of a bend area (1..), 0 for flat areas
 
 
@@ -73,7 +74,9 @@ def label_areas(
     from scipy import ndimage
 
     if state.ndim != 2 or state.dtype not in (np.bool_, np.uint8):
-        raise ValueError(f"state must be a 2-D bool or uint8 array, got {state.dtype} with shape {state.shape}")
+        raise ValueError(
+            f"state must be a 2-D bool or uint8 array, got {state.dtype} with shape {state.shape}"
+        )
     if state.dtype == np.bool_:
         state = np.where(state, BORDER, FLAT).astype(np.uint8)
     rows, cols = state.shape
@@ -92,7 +95,9 @@ def label_areas(
         k = int(comp[r, c])
         if k == 0:
             kind = "bend border" if state[r, c] == BEND_BORDER else "border"
-            raise InputError(f"areas.{name}", f"seed lies on a {kind} pixel; move it into the interior of the area")
+            raise InputError(
+                f"areas.{name}", f"seed lies on a {kind} pixel; move it into the interior of the area"
+            )
         if k in owner:
             raise InputError(
                 f"areas.{name}",
@@ -116,8 +121,8 @@ def label_areas(
         is_bend[remap[by_name[name]]] = True
     is_bend[0] = False
     # Bend groups: bend interiors (drawn or named) and bend borders that touch.
-    in_bend = is_bend[labels] | (state == BEND_BORDER)
-    groups, _ = ndimage.label(in_bend, structure=FOUR)
+    red = state == BEND_BORDER
+    groups, _ = ndimage.label(is_bend[labels] | red, structure=FOUR)
     group = np.zeros(n_labels + 1, dtype=np.int32)
     bend_px = is_bend[labels]
     group[labels[bend_px]] = groups[bend_px]
@@ -134,12 +139,12 @@ def label_areas(
     # Bend borders go to the nearest bend area (a bend border inside no bend is a plain border),
     # then every other gap to the nearest area of any kind.
     bend_labels = np.where(bend_px, labels, 0)
-    red = (state == BEND_BORDER) & (labels == 0)
+    red &= labels == 0
     if red.any() and bend_px.any():
         filled = fill_borders(bend_labels)
         labels = np.where(red, filled, labels)
     labels = fill_borders(labels)
-    return Areas(labels, names, tuple(unnamed), is_bend, group)
+    return Areas(labels, names, tuple(unnamed), is_bend, state == BORDER, group)
 
 
 def fill_borders(labels: np.ndarray) -> np.ndarray:

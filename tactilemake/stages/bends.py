@@ -18,6 +18,9 @@ import numpy as np
 
 from tactilemake.errors import InputError
 
+#: Shortest contact (mm) between a bend and a flat area that makes them continuous: a stray
+#: pixel where a red line overshoots does not join them.
+MIN_CONTACT_MM = 2.0
 #: Largest deviation (in layers) of a surrounding pixel from the fitted plane of a planar bend.
 PLANE_TOLERANCE = 0.5
 _SHIFTS = ((-1, 0), (1, 0), (0, -1), (0, 1))
@@ -47,7 +50,9 @@ def interpolate_bends(
     group: np.ndarray,
     *,
     settings: Mapping[int, BendSetting] | None = None,
+    cut: np.ndarray | None = None,
     names: Sequence[str] = (),
+    min_contact_px: int = 0,
 ) -> np.ndarray:
     """Height map of a layered depth diagram, bends interpolated.
 
@@ -61,8 +66,12 @@ def interpolate_bends(
         Whether a label is a bend area, and its bend group (1..; 0 for flat areas).
     settings : mapping of int to BendSetting, optional
         Interpolation per bend group (default: ``t = 1``).
+    cut : (H, W) bool ndarray, optional
+        Black border pixels: a bend does not bend towards areas it meets across one.
     names : sequence of str, optional
         Names of labels 1..; errors name the areas of a bend by them.
+    min_contact_px : int, optional
+        Flat areas touching a bend along fewer pixels are not its neighbours.
 
     Returns
     -------
@@ -83,6 +92,7 @@ def interpolate_bends(
         if arr.shape != (int(labels.max()) + 1,) and arr.shape[0] <= int(labels.max()):
             raise ValueError(f"{arg} needs one value per label, got shape {arr.shape}")
     settings = settings or {}
+    cut = np.zeros(labels.shape, dtype=bool) if cut is None else cut
     relief = heights.astype(np.float32)[labels]
     gmap = group.astype(np.int32)[labels]  # (H, W) bend group per pixel, 0 on flat areas
     boxes = ndimage.find_objects(gmap)
@@ -93,6 +103,7 @@ def interpolate_bends(
         cs = slice(max(box[1].start - 1, 0), box[1].stop + 1)
         lab = labels[rs, cs]
         region = gmap[rs, cs] == g
+        open_ = ~cut[rs, cs]
         members = np.flatnonzero(group == g)
         title = ", ".join(names[k - 1] if k - 1 < len(names) else f"unnamed-{k}" for k in members)
         field = next((f"areas.{names[k - 1]}" for k in members if k - 1 < len(names)), "source.edges")
@@ -100,13 +111,17 @@ def interpolate_bends(
         offset = heights.astype(np.float64)[lab]
         touch = np.full(lab.shape, -np.inf)
         for dr, dc in _SHIFTS:
-            nb_in = _shift(region, dr, dc, False)
+            nb_in = _shift(region & open_, dr, dc, False)
             touch = np.where(nb_in, np.maximum(touch, _shift(offset, dr, dc, 0.0)), touch)
-        ext = ~region & np.isfinite(touch) & ~is_bend[lab]
+        ext = ~region & open_ & np.isfinite(touch) & ~is_bend[lab]
+        if min_contact_px > 1 and ext.any():
+            contact = np.bincount(lab[ext], minlength=len(heights))
+            ext &= contact[lab] >= min_contact_px
         if not ext.any():
             raise InputError(
                 field,
-                f"the bend of {title} touches no flat area; a bend needs flat neighbours to bend between",
+                f"the bend of {title} touches no flat area directly; a bend bends between the flat areas "
+                "it meets without a black border (cyan against white, or across a red line)",
             )
         ground = offset[ext] - touch[ext]  # (n,) ground-layer heights of the surrounding pixels
         setting = settings.get(g, BendSetting())

@@ -17,6 +17,7 @@ import numpy as np
 
 from tactilemake.errors import InputError
 from tactilemake.stages.areas import FOUR
+from tactilemake.stages.bends import MIN_CONTACT_MM
 from tactilemake.stages.outlines import label_spot, trace_rings, trace_slits
 
 #: Neighbouring pixels whose local heights differ by this many layers are cut apart.
@@ -69,27 +70,48 @@ class Layers:
     stack_step: int
 
 
-def _pairs(labels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Unique unordered pairs of 4-adjacent labels, and how many pixel edges each shares."""
+def _pairs(labels: np.ndarray, cut: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Unique unordered pairs of 4-adjacent labels, and how many pixel edges each shares.
+
+    With ``cut``, pixel pairs where either pixel is a black border do not count.
+    """
     a = np.concatenate([labels[:, :-1].ravel(), labels[:-1, :].ravel()])
     b = np.concatenate([labels[:, 1:].ravel(), labels[1:, :].ravel()])
     diff = a != b
+    if cut is not None:
+        diff &= ~np.concatenate([(cut[:, :-1] | cut[:, 1:]).ravel(), (cut[:-1, :] | cut[1:, :]).ravel()])
     lo, hi = np.minimum(a[diff], b[diff]).astype(np.int64), np.maximum(a[diff], b[diff]).astype(np.int64)
     code, counts = np.unique(lo * (int(labels.max()) + 1) + hi, return_counts=True)
     n = int(labels.max()) + 1
     return np.column_stack([code // n, code % n]), counts
 
 
-def plan_sheets(
-    labels: np.ndarray, heights: np.ndarray, is_bend: np.ndarray, group: np.ndarray, names=()
-) -> tuple[list[SheetGroup], np.ndarray]:
-    """Sheet groups with their base layers, and the bend thickness of every label."""
-    n = len(heights)
-    pairs, counts = _pairs(labels)
-    neighbours: dict[int, dict[int, int]] = {}
+def _neighbours(labels: np.ndarray, cut: np.ndarray | None = None) -> dict[int, dict[int, int]]:
+    pairs, counts = _pairs(labels, cut)
+    out: dict[int, dict[int, int]] = {}
     for (p, q), c in zip(pairs.tolist(), counts.tolist(), strict=True):
-        neighbours.setdefault(p, {})[q] = c
-        neighbours.setdefault(q, {})[p] = c
+        out.setdefault(p, {})[q] = c
+        out.setdefault(q, {})[p] = c
+    return out
+
+
+def plan_sheets(
+    labels: np.ndarray,
+    heights: np.ndarray,
+    is_bend: np.ndarray,
+    group: np.ndarray,
+    names=(),
+    cut: np.ndarray | None = None,
+    min_contact_px: int = 0,
+) -> tuple[list[SheetGroup], np.ndarray]:
+    """Sheet groups with their base layers, and the bend thickness of every label.
+
+    A bend joins the flat areas it touches directly (not across a black border, ``cut``).
+    """
+    n = len(heights)
+    neighbours = _neighbours(labels)
+    contact = _neighbours(labels, cut) if cut is not None else neighbours
+    contact = {p: {q: c for q, c in nb.items() if c >= min_contact_px} for p, nb in contact.items()}
     thickness = np.zeros(n, dtype=np.int64)
     groups: list[SheetGroup] = []
     bend_groups = sorted({int(g) for g in group[1:] if g})
@@ -108,7 +130,7 @@ def plan_sheets(
         if is_bend[k]:
             g = int(group[k])
             parent[find(k)] = find(node_of_group[g])
-            for q in neighbours.get(k, {}):
+            for q in contact.get(k, {}):
                 if not is_bend[q]:
                     touches[g][q] = max(touches[g].get(q, -(10**9)), int(heights[k]))
                     parent[find(q)] = find(node_of_group[g])
@@ -149,7 +171,7 @@ def plan_sheets(
             thickness[k] = b_root.get(root(k), 0)
     for k in range(1, n):
         if is_bend[k]:
-            flat_nb = [thickness[q] for q in neighbours.get(k, {}) if not is_bend[q]]
+            flat_nb = [thickness[q] for q in contact.get(k, {}) if not is_bend[q]]
             thickness[k] = max(flat_nb, default=0)
 
     members: dict[int, list[int]] = {}
@@ -208,8 +230,10 @@ def _pieces_of(present: np.ndarray, local: np.ndarray, min_part_px: int = 0) -> 
         idx = -np.ones(sub.shape, dtype=np.int64)
         idx[sub] = np.arange(int(sub.sum()))
         rows, cols = [], []
-        for a, b in (((slice(None), slice(None, -1)), (slice(None), slice(1, None))),
-                     ((slice(None, -1), slice(None)), (slice(1, None), slice(None)))):
+        for a, b in (
+            ((slice(None), slice(None, -1)), (slice(None), slice(1, None))),
+            ((slice(None, -1), slice(None)), (slice(1, None), slice(None))),
+        ):
             ok = sub[a] & sub[b] & (np.abs(loc[a] - loc[b]) < CUT_STEP)
             rows.append(idx[a][ok])
             cols.append(idx[b][ok])
@@ -218,7 +242,7 @@ def _pieces_of(present: np.ndarray, local: np.ndarray, min_part_px: int = 0) -> 
         graph = coo_matrix((np.ones(len(r), dtype=np.int8), (r, c)), shape=(m, m))
         count, comp = connected_components(graph, directed=False)
         # Keep the first part's id; number the others after all coarse pieces.
-        new = np.where(comp == comp[0], k, next_id + comp - (comp > comp[0]) - 1)
+        new = np.where(comp == comp[0], k, next_id + comp - (comp > comp[0]))
         part = np.zeros(sub.shape, dtype=np.int64)
         part[sub] = new
         sizes = np.bincount(new - new.min())
@@ -256,8 +280,11 @@ def layer_maps(
     lifted = h - b - 1 + LIFT_EPS  # a sheet needs support up to here
     top_index = int(np.floor(h[~in_group].max())) if (~in_group).any() else 0
     if groups:
-        top_index = max(top_index, int(max(s.base for s in groups) + thickness.max()),
-                        int(np.floor(lifted[in_group].max())))
+        top_index = max(
+            top_index,
+            int(max(s.base for s in groups) + thickness.max()),
+            int(np.floor(lifted[in_group].max())),
+        )
 
     def maps(level: int) -> tuple[np.ndarray, np.ndarray]:
         main = np.full(h.shape, np.nan, dtype=np.float32)
@@ -280,6 +307,7 @@ def extract_layers(
     *,
     is_bend: np.ndarray | None = None,
     group: np.ndarray | None = None,
+    cut: np.ndarray | None = None,
     pixel_mm: float,
     simplify_mm: float = 0.05,
     label_mm: float = 4.0,
@@ -297,6 +325,8 @@ def extract_layers(
         Height of each flat area, relative height of each bend area.
     is_bend, group : (n_labels + 1,) ndarrays, optional
         Bend areas and their bend groups; none when omitted.
+    cut : (H, W) bool ndarray, optional
+        Black border pixels; a bend joins only the flat areas it meets elsewhere.
     pixel_mm : float
         Pixel size.
     simplify_mm : float, optional
@@ -317,7 +347,9 @@ def extract_layers(
         raise ValueError(f"heights needs one value per label, got shape {heights.shape}")
     is_bend = np.zeros(n, dtype=bool) if is_bend is None else is_bend
     group = np.zeros(n, dtype=np.int32) if group is None else group
-    groups, thickness = plan_sheets(labels, heights, is_bend, group, names)
+    groups, thickness = plan_sheets(
+        labels, heights, is_bend, group, names, cut, min_contact_px=int(np.ceil(MIN_CONTACT_MM / pixel_mm))
+    )
     count, maps = layer_maps(relief.astype(np.float32), labels, groups, thickness)
     top = np.full(relief.shape, -np.inf, dtype=np.float32)
     step = 4 if labels.size > 1_000_000 else 1
@@ -334,9 +366,10 @@ def extract_layers(
             np.maximum(top, np.where(present, level + local + 1, -np.inf), out=top)
             plab, count_p = _pieces_of(present, np.nan_to_num(local), int(MIN_PART_MM2 / pixel_mm**2))
             stacks.append((level, role, plab[::step, ::step].copy(), local[::step, ::step].copy()))
-            pieces += _cut(plab, count_p, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm)
-    return Layers(tuple(pieces), tuple(groups), thickness.astype(np.int32), top,
-                  tuple(stacks), step)
+            pieces += _cut(
+                plab, count_p, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm
+            )
+    return Layers(tuple(pieces), tuple(groups), thickness.astype(np.int32), top, tuple(stacks), step)
 
 
 def _cut(plab, count, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm) -> list[Piece]:
@@ -350,27 +383,48 @@ def _cut(plab, count, local, labels, covered, level, role, pixel_mm, simplify_mm
         rs = slice(max(sl[0].start - 1, 0), sl[0].stop + 1)
         cs = slice(max(sl[1].start - 1, 0), sl[1].stop + 1)
         inside = plab[rs, cs] == k
-        outer, holes = trace_rings(np.pad(inside, 1), pixel_mm=pixel_mm, origin=(rs.start - 1, cs.start - 1),
-                                   tolerance_mm=simplify_mm)
+        outer, holes = trace_rings(
+            np.pad(inside, 1),
+            pixel_mm=pixel_mm,
+            origin=(rs.start - 1, cs.start - 1),
+            tolerance_mm=simplify_mm,
+        )
         vals = local[rs, cs][inside]
         slits = ()
         if role == "main" and np.abs(vals).max() > 1e-6:
-            slits = tuple(trace_slits(inside, np.nan_to_num(local[rs, cs]), CUT_STEP, pixel_mm=pixel_mm,
-                                      origin=(rs.start, cs.start), tolerance_mm=simplify_mm))
+            slits = tuple(
+                trace_slits(
+                    inside,
+                    np.nan_to_num(local[rs, cs]),
+                    CUT_STEP,
+                    pixel_mm=pixel_mm,
+                    origin=(rs.start, cs.start),
+                    tolerance_mm=simplify_mm,
+                )
+            )
         text = f"{prefix}.{k}"
         need = 0.5 * (label_mm / pixel_mm) * max(1.0, CHAR_WIDTH * len(text)) + 1
         spot, radius = label_spot(inside, covered[rs, cs], need)
         size = label_mm * min(1.0, radius / need) if spot is not None else 0.0
         if size < MIN_LABEL_FRACTION * label_mm:
             spot, size = None, 0.0
-        out.append(Piece(
-            id=text, layer=level, role=role, number=k, outer=outer, holes=tuple(holes), slits=slits,
-            areas=tuple(int(a) for a in np.unique(labels[rs, cs][inside])),
-            area_mm2=float(inside.sum()) * pixel_mm**2,
-            bent=bool(np.abs(vals).max() > 1e-6),
-            local_range=(float(vals.min()), float(vals.max())),
-            label_xy=None if spot is None else ((spot[1] + cs.start + 0.5) * pixel_mm,
-                                                (spot[0] + rs.start + 0.5) * pixel_mm),
-            label_mm=size,
-        ))
+        out.append(
+            Piece(
+                id=text,
+                layer=level,
+                role=role,
+                number=k,
+                outer=outer,
+                holes=tuple(holes),
+                slits=slits,
+                areas=tuple(int(a) for a in np.unique(labels[rs, cs][inside])),
+                area_mm2=float(inside.sum()) * pixel_mm**2,
+                bent=bool(np.abs(vals).max() > 1e-6),
+                local_range=(float(vals.min()), float(vals.max())),
+                label_xy=None
+                if spot is None
+                else ((spot[1] + cs.start + 0.5) * pixel_mm, (spot[0] + rs.start + 0.5) * pixel_mm),
+                label_mm=size,
+            )
+        )
     return out

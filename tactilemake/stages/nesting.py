@@ -1,11 +1,12 @@
 """Nesting: place the pieces of every layer on as few sheets of material as practical.
 
 Raster bottom-left fill. Each piece, grown by half the gap, is rasterised conservatively
-(every cell its grown outline touches is marked), so two pieces whose cells do not overlap
-are at least ``gap_mm`` apart. Pieces go largest first onto the first sheet where they fit
-(first-fit decreasing); on a sheet, every rotation is tried and the position of each is
-found at once for the whole sheet by an FFT cross-correlation of the piece's cells with the
-sheet's occupied cells. The finished layout is checked exactly with shapely.
+(every cell whose inside its grown outline reaches is marked), so two pieces whose cells do
+not overlap are at least ``gap_mm`` apart. Pieces go largest first onto the first sheet
+where they fit (first-fit decreasing); on a sheet every rotation is tried, and the free
+positions of each are found for the whole sheet at once by an FFT cross-correlation of the
+piece's cells with the sheet's occupied cells. The finished layout is checked exactly with
+shapely.
 
 Sheet coordinates are millimetres with the origin at the sheet's top-left corner, x to the
 right and y down, as in the piece outlines and in SVG.
@@ -19,11 +20,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: Segments per quarter circle in shapely buffers; the grown outline is enlarged so that its
-#: polygon contains the true round offset rather than being inscribed in it.
-QUAD_SEGS = 8
-#: Slack, in mm, in every geometric guarantee (raster cover, final check).
+#: Slack, in mm, of the final exact check (floating-point noise of buffers and transforms).
 TOL_MM = 1e-6
+#: Contact smaller than this, in mm, between a grown piece and a cell does not mark the cell:
+#: a piece edge lying on a grid line must not claim the next row of cells.
+EPS_MM = 1e-9
 
 
 @dataclass(frozen=True)
@@ -60,7 +61,7 @@ class Sheet:
     height_mm: float
     placements: tuple[Placement, ...]
     utilisation: float  # piece area (holes subtracted) / sheet area
-    oversized: bool  # a sheet made to measure for one piece too big for the standard sheet
+    oversized: bool  # made to measure for one piece too big for the standard sheet
 
 
 @dataclass(frozen=True)
@@ -74,7 +75,7 @@ class Nesting:
     margin_mm: float
 
     def placement(self, piece_id: str) -> Placement:
-        """The placement of one piece."""
+        """The placement of one piece; KeyError if it has none."""
         for sheet in self.sheets:
             for p in sheet.placements:
                 if p.id == piece_id:
@@ -83,10 +84,10 @@ class Nesting:
 
 
 def _cos_sin(deg: float) -> tuple[float, float]:
-    """cos and sin of an angle: the part beyond whole quarter turns, then the quarter turns exactly.
+    """cos and sin of an angle: the part beyond whole quarter turns, then those turns exactly.
 
-    Quarter turns must be exact so a rotated grid-aligned raster stays grid-aligned; the
-    same split is used when rasterising and when placing, so both agree to the last bit.
+    Quarter turns must be exact so that a turned raster stays on the grid; rasterising and
+    :func:`place` both use this split, so they agree to the last bit.
     """
     q = math.floor(deg / 90.0)
     f = math.radians(deg - 90.0 * q)
@@ -104,13 +105,23 @@ def place(points: np.ndarray, placement: Placement) -> np.ndarray:
     return np.column_stack([c * x - s * y + placement.dx_mm, s * x + c * y + placement.dy_mm])
 
 
+def _move(geom, deg: float, shift: tuple[float, float] = (0.0, 0.0)):
+    """A shapely geometry rotated like :func:`place`, then shifted."""
+    import shapely
+
+    c, s = _cos_sin(deg)
+    dx, dy = shift
+    return shapely.transform(
+        geom, lambda p: np.column_stack([c * p[:, 0] - s * p[:, 1] + dx, s * p[:, 0] + c * p[:, 1] + dy])
+    )
+
+
 def _geometry(piece: NestPiece, index: int):
-    """Valid shapely (Multi)Polygon of a piece; raises ValueError naming the piece."""
+    """Valid shapely (Multi)Polygon of a piece; ValueError naming the piece otherwise."""
     import shapely
     from shapely.geometry import Polygon
 
-    outer = np.asarray(piece.outer, dtype=float)
-    rings = [outer, *(np.asarray(h, dtype=float) for h in piece.holes)]
+    rings = [np.asarray(piece.outer, dtype=float), *(np.asarray(h, dtype=float) for h in piece.holes)]
     for k, ring in enumerate(rings):
         what = "outer" if k == 0 else f"holes[{k - 1}]"
         if ring.ndim != 2 or ring.shape[1] != 2 or ring.shape[0] < 3:
@@ -120,50 +131,41 @@ def _geometry(piece: NestPiece, index: int):
     geom = Polygon(rings[0], rings[1:])
     if not geom.is_valid:
         # Simplified traced outlines can touch themselves; keep the polygonal parts.
-        geom = shapely.make_valid(geom)
-        parts = [g for g in shapely.get_parts(geom) if g.geom_type in ("Polygon", "MultiPolygon")]
+        parts = [g for g in shapely.get_parts(shapely.make_valid(geom)) if g.geom_type == "Polygon"]
         geom = shapely.union_all(parts) if parts else Polygon()
     if geom.area <= 0:
         raise ValueError(f"pieces[{index}] ({piece.id!r}): outline has no area")
     return geom
 
 
-def _rotate(geom, deg: float):
-    import shapely
-
-    c, s = _cos_sin(deg)
-    return shapely.transform(
-        geom, lambda p: np.column_stack([c * p[:, 0] - s * p[:, 1], s * p[:, 0] + c * p[:, 1]])
-    )
-
-
 def _raster(geom, res: float) -> tuple[np.ndarray, int, int]:
-    """Cells of the grid of pitch ``res`` (aligned to the origin) that touch ``geom``.
+    """Cells of the grid of pitch ``res`` (lines at multiples of res) that ``geom`` reaches into.
 
-    Returns the (h, w) bool mask and the (row, col) index of its first cell: cell (i, j)
-    covers x in [j*res, (j+1)*res], y in [i*res, (i+1)*res]. A cell touches ``geom`` iff its
-    centre is inside or its square meets the boundary, which is what is computed.
+    Returns the (h, w) bool mask and the (row, col) index of its first cell; cell (i, j)
+    covers x in [j*res, (j+1)*res], y in [i*res, (i+1)*res]. A cell is marked when its
+    centre is inside ``geom`` or ``geom`` meets the cell shrunk by EPS_MM: since a cell
+    whose centre is outside can only be reached across ``geom``'s boundary, only cells
+    near the boundary need the exact test.
     """
     import shapely
 
     minx, miny, maxx, maxy = geom.bounds
-    j0, i0 = math.floor(minx / res - 1e-9) - 1, math.floor(miny / res - 1e-9) - 1
-    w, h = math.ceil(maxx / res + 1e-9) + 1 - j0, math.ceil(maxy / res + 1e-9) + 1 - i0
+    j0, i0 = math.floor(minx / res) - 1, math.floor(miny / res) - 1
+    w, h = math.ceil(maxx / res) + 1 - j0, math.ceil(maxy / res) + 1 - i0
     xs = (np.arange(w) + j0 + 0.5) * res
     ys = (np.arange(h) + i0 + 0.5) * res
     shapely.prepare(geom)
     mask = shapely.contains_xy(geom, xs[None, :], ys[:, None])  # (h, w) bool
-    # Only cells near the boundary can touch it with their centre outside: find those
-    # within a half diagonal (enlarged like the gap buffer), then test their squares exactly.
-    boundary = geom.boundary
-    near = boundary.buffer(res * math.sqrt(0.5) / math.cos(math.pi / (4 * QUAD_SEGS)) + TOL_MM, QUAD_SEGS)
+    # Candidates: centres within a half diagonal of the boundary (buffer enlarged so its
+    # polygon contains the round offset).
+    reach = res * math.sqrt(0.5) / math.cos(math.pi / 32) + 1e-6
+    near = geom.boundary.buffer(reach, quad_segs=8)
     shapely.prepare(near)
     ii, jj = np.nonzero(shapely.contains_xy(near, xs[None, :], ys[:, None]) & ~mask)
-    boxes = shapely.box((jj + j0) * res, (ii + i0) * res, (jj + j0 + 1) * res, (ii + i0 + 1) * res)
-    shapely.prepare(boundary)
-    hit = shapely.intersects(boundary, boxes)
+    x0, y0 = (jj + j0) * res, (ii + i0) * res
+    boxes = shapely.box(x0 + EPS_MM, y0 + EPS_MM, x0 + res - EPS_MM, y0 + res - EPS_MM)
+    hit = shapely.intersects(geom, boxes)
     mask[ii[hit], jj[hit]] = True
-    # Trim the empty frame the generous bounds left.
     rows, cols = np.nonzero(mask.any(axis=1))[0], np.nonzero(mask.any(axis=0))[0]
     r0, r1, c0, c1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
     return mask[r0:r1, c0:c1].copy(), i0 + int(r0), j0 + int(c0)
@@ -174,19 +176,23 @@ def _quarter_turn(mask: np.ndarray, i0: int, j0: int) -> tuple[np.ndarray, int, 
 
     The turn maps (x, y) to (-y, x), so cell (i, j) goes to cell (j, -i - 1).
     """
-    h = mask.shape[0]
-    return np.ascontiguousarray(np.rot90(mask, -1)), j0, -i0 - h
+    return np.ascontiguousarray(np.rot90(mask, -1)), j0, -i0 - mask.shape[0]
 
 
 @dataclass
 class _Shape:
-    """One rotation of one piece, rasterised."""
+    """One rotation of one grown piece, rasterised.
+
+    The raster is of the rotated piece shifted by ``shift`` (mm), which puts the corner of
+    its bounding box on a grid line so a straight edge wastes no partial cell.
+    """
 
     rotation_deg: float
     mask: np.ndarray  # (h, w) bool
-    i0: int  # grid (row, col) of mask[0, 0] in piece coordinates, rotated
+    i0: int  # grid (row, col) of mask[0, 0]
     j0: int
-    half_turn_of: _Shape | None = None  # when mask is that shape's mask turned by 180 degrees
+    shift: tuple[float, float]
+    half_turn_of: _Shape | None = None  # set when mask is that shape's mask turned by 180 degrees
     spectrum: np.ndarray | None = None  # FFT of the mask on the sheet's FFT grid
 
 
@@ -197,11 +203,44 @@ class _Open:
     occ: np.ndarray  # (rows, cols) bool, occupied cells
     placements: list[Placement]
     area_mm2: float = 0.0
+    used: int = 0  # occupied cells
     spectrum: np.ndarray | None = None  # FFT of occ, None when stale
 
 
+def _shapes(grown, angles: Sequence[float], res: float) -> list[_Shape]:
+    """Distinct rasters of a grown piece in each allowed rotation, in the order of ``angles``."""
+    shapes: list[_Shape] = []
+    # One raster per angle within a quarter turn; whole quarter turns of it are exact.
+    rasters: dict[float, tuple[np.ndarray, int, int, tuple[float, float]]] = {}
+    for deg in angles:
+        q = math.floor(deg / 90.0)
+        f = deg - 90.0 * q
+        if f not in rasters:
+            minx, miny, _, _ = _move(grown, f).bounds
+            shift = (math.floor(minx / res) * res - minx, math.floor(miny / res) * res - miny)
+            rasters[f] = (*_raster(_move(grown, f, shift), res), shift)
+        mask, i0, j0, (sx, sy) = rasters[f]
+        for _ in range(q % 4):
+            mask, i0, j0 = _quarter_turn(mask, i0, j0)
+            sx, sy = -sy, sx
+        if any(s.mask.shape == mask.shape and np.array_equal(s.mask, mask) for s in shapes):
+            continue  # a symmetric piece: this rotation finds nothing new
+        half = next(
+            (
+                s
+                for s in shapes
+                if s.half_turn_of is None
+                and s.mask.shape == mask.shape
+                and np.array_equal(s.mask[::-1, ::-1], mask)
+            ),
+            None,
+        )
+        shapes.append(_Shape(deg, mask, i0, j0, (sx, sy), half))
+    return shapes
+
+
 def _spectrum(mask: np.ndarray, fft_shape: tuple[int, int], dtype: type) -> np.ndarray:
-    """rfft2 of a small mask zero-padded to fft_shape; rows first, skipping the zero rows."""
+    """rfft2 of a mask zero-padded to ``fft_shape``; rows first, so zero rows cost nothing."""
     import scipy.fft as sf
 
     rows_done = sf.rfft(mask.astype(dtype), n=fft_shape[1], axis=1, workers=-1)
@@ -209,22 +248,20 @@ def _spectrum(mask: np.ndarray, fft_shape: tuple[int, int], dtype: type) -> np.n
 
 
 def _hits(occ: np.ndarray, shape: _Shape, fft_shape: tuple[int, int], occ_f, mask_f) -> np.ndarray:
-    """Occupied cells under the shape's mask for every position wholly on the sheet.
+    """(rows - h + 1, cols - w + 1) float: occupied cells under the mask at each position.
 
-    ``(rows - h + 1, cols - w + 1)`` float. The FFT grid is at least the sheet, so no such
-    position wraps around.
+    Only positions with the mask wholly on the sheet; the FFT grid is at least the sheet, so
+    none of them wraps around.
     """
     import scipy.fft as sf
 
     rows, cols = occ.shape
     h, w = shape.mask.shape
     if shape.half_turn_of is None:  # cross-correlation with the mask
-        full = sf.irfft2(occ_f * np.conj(mask_f), s=fft_shape, workers=-1)
-        return full[: rows - h + 1, : cols - w + 1]
+        return sf.irfft2(occ_f * np.conj(mask_f), s=fft_shape, workers=-1)[: rows - h + 1, : cols - w + 1]
     # Correlating with a mask turned by 180 degrees is convolving with the unturned one,
-    # read off (h - 1, w - 1) further on: one FFT per piece serves two rotations.
-    full = sf.irfft2(occ_f * mask_f, s=fft_shape, workers=-1)
-    return full[h - 1 : rows, w - 1 : cols]
+    # read off (h - 1, w - 1) further on: one mask FFT serves two rotations.
+    return sf.irfft2(occ_f * mask_f, s=fft_shape, workers=-1)[h - 1 : rows, w - 1 : cols]
 
 
 def _fit(sheet: _Open, shape: _Shape, fft_shape: tuple[int, int]) -> tuple[int, int] | None:
@@ -255,82 +292,8 @@ def _fit(sheet: _Open, shape: _Shape, fft_shape: tuple[int, int]) -> tuple[int, 
     raise AssertionError("nesting: the FFT collision test disagrees with the occupancy grid")
 
 
-def _shapes(grown, angles: Sequence[float], res: float) -> list[_Shape]:
-    """Distinct rasters of a grown piece in each allowed rotation, in the order of ``angles``."""
-    shapes: list[_Shape] = []
-    rasters: dict[float, tuple[np.ndarray, int, int]] = {}  # by angle within a quarter turn
-    for deg in angles:
-        q = math.floor(deg / 90.0)
-        f = deg - 90.0 * q
-        if f not in rasters:
-            rasters[f] = _raster(_rotate(grown, f), res)
-        mask, i0, j0 = rasters[f]
-        for _ in range(q % 4):
-            mask, i0, j0 = _quarter_turn(mask, i0, j0)
-        if any(s.mask.shape == mask.shape and np.array_equal(s.mask, mask) for s in shapes):
-            continue  # a symmetric piece: this rotation finds nothing new
-        half = next(
-            (
-                s
-                for s in shapes
-                if s.half_turn_of is None
-                and s.mask.shape == mask.shape
-                and np.array_equal(s.mask[::-1, ::-1], mask)
-            ),
-            None,
-        )
-        shapes.append(_Shape(deg, mask, i0, j0, half))
-    return shapes
-
-
-def nest_pieces(
-    pieces: Sequence[NestPiece],
-    *,
-    sheet_width_mm: float = 600.0,
-    sheet_height_mm: float = 400.0,
-    gap_mm: float = 3.0,
-    margin_mm: float = 5.0,
-    rotations: Sequence[float] = (0, 90, 180, 270),
-    resolution_mm: float = 1.0,
-    fill_holes: bool = True,
-) -> Nesting:
-    """Place pieces on sheets without overlap, first-fit decreasing by area.
-
-    Parameters
-    ----------
-    pieces : sequence of NestPiece
-        Outlines (n, 2) float mm with holes, in any coordinates; ids must be unique.
-    sheet_width_mm, sheet_height_mm : float, optional
-        Size of one standard sheet.
-    gap_mm : float, optional
-        Least distance between two pieces (kerf plus a web that holds the sheet together).
-    margin_mm : float, optional
-        Least distance between a piece and the sheet edge.
-    rotations : sequence of float, optional
-        Angles in degrees a piece may be turned by, tried in this order (ties go to the
-        first). Quarter turns are exact; other angles are allowed.
-    resolution_mm : float, optional
-        Raster pitch. Pieces end up between ``gap_mm`` and about ``gap_mm + 2 *
-        resolution_mm`` apart; halving it packs a little tighter and costs about 4x time.
-    fill_holes : bool, optional
-        Let small pieces go inside the holes of larger ones (cutters must then cut the
-        inner piece before the hole around it; :mod:`tactilemake.io.sheets` does).
-
-    Returns
-    -------
-    Nesting
-        Standard sheets in the order they were opened, then one made-to-measure sheet
-        (piece plus margins) per oversized piece, in input order.
-
-    Raises
-    ------
-    ValueError
-        On a bad parameter, a duplicate or empty id, or an outline that is not an
-        (n >= 3, 2) finite array with positive area.
-    """
-    import shapely
-    from shapely.geometry import Polygon
-
+def _check_args(pieces, sheet_width_mm, sheet_height_mm, gap_mm, margin_mm, rotations, resolution_mm):
+    """ValueError for a bad argument; returns the distinct rotation angles, in order."""
     for name, value in (
         ("sheet_width_mm", sheet_width_mm),
         ("sheet_height_mm", sheet_height_mm),
@@ -360,9 +323,62 @@ def nest_pieces(
         if p.id in seen:
             raise ValueError(f"pieces[{i}]: id {p.id!r} repeats pieces[{seen[p.id]}]")
         seen[p.id] = i
-    geoms = [_geometry(p, i) for i, p in enumerate(pieces)]
+    return angles
 
+
+def nest_pieces(
+    pieces: Sequence[NestPiece],
+    *,
+    sheet_width_mm: float = 600.0,
+    sheet_height_mm: float = 400.0,
+    gap_mm: float = 3.0,
+    margin_mm: float = 5.0,
+    rotations: Sequence[float] = (0, 90, 180, 270),
+    resolution_mm: float = 1.0,
+    fill_holes: bool = True,
+) -> Nesting:
+    """Place pieces on sheets without overlap, first-fit decreasing by area.
+
+    Parameters
+    ----------
+    pieces : sequence of NestPiece
+        Outlines (n, 2) float mm with holes, in any coordinates; ids must be unique.
+    sheet_width_mm, sheet_height_mm : float, optional
+        Size of one standard sheet.
+    gap_mm : float, optional
+        Least distance between two pieces (kerf plus the web that holds the sheet together).
+    margin_mm : float, optional
+        Least distance between a piece and the sheet edge.
+    rotations : sequence of float, optional
+        Angles in degrees a piece may be turned by; on a tie the first listed wins. Quarter
+        turns are exact; other angles work too.
+    resolution_mm : float, optional
+        Raster pitch. Neighbours end up between ``gap_mm`` and ``gap_mm + 2 *
+        resolution_mm`` apart (about ``gap_mm + resolution_mm`` on average); halving it
+        packs tighter and takes about 4x the time.
+    fill_holes : bool, optional
+        Let small pieces go inside the holes of larger ones. The inner piece must then be
+        cut before the hole around it; :mod:`tactilemake.io.sheets` orders cuts so.
+
+    Returns
+    -------
+    Nesting
+        Standard sheets in the order they were opened, then one made-to-measure sheet
+        (piece plus margins, in its rotation with the smallest bounding box) per oversized
+        piece, in input order.
+
+    Raises
+    ------
+    ValueError
+        On a bad parameter, an empty or repeated id, or an outline that is not an
+        (n >= 3, 2) finite array with positive area.
+    """
     import scipy.fft as sf
+    import shapely
+    from shapely.geometry import Polygon
+
+    angles = _check_args(pieces, sheet_width_mm, sheet_height_mm, gap_mm, margin_mm, rotations, resolution_mm)
+    geoms = [_geometry(p, i) for i, p in enumerate(pieces)]
 
     res = resolution_mm
     # The grid covers the usable area grown by half the gap, because that is what the
@@ -371,26 +387,23 @@ def nest_pieces(
     rows = math.floor((sheet_height_mm - 2 * margin_mm + gap_mm) / res + 1e-9)
     cols = math.floor((sheet_width_mm - 2 * margin_mm + gap_mm) / res + 1e-9)
     fft_shape = (sf.next_fast_len(rows, real=True), sf.next_fast_len(cols, real=True))
-    grow = gap_mm / 2 / math.cos(math.pi / (4 * QUAD_SEGS)) + TOL_MM
 
     open_sheets: list[_Open] = []
     oversized: list[int] = []
-    # Largest first; equal areas in id order so the result does not depend on input order.
+    # Largest first; equal areas in id order, so the result does not hang on input order.
     order = sorted(range(len(pieces)), key=lambda i: (-round(geoms[i].area, 6), pieces[i].id))
     for i in order:
-        base = (
-            geoms[i]
-            if fill_holes
-            else shapely.union_all([Polygon(g.exterior) for g in shapely.get_parts(geoms[i])])
-        )
-        grown = base.buffer(grow, QUAD_SEGS) if gap_mm > 0 else base
+        base = geoms[i]
+        if not fill_holes:
+            base = shapely.union_all([Polygon(g.exterior) for g in shapely.get_parts(base)])
+        # A mitred offset holds the round one (its bevels stand off a full half gap) and
+        # keeps straight edges straight, so a rectangle's raster is exactly its cells.
+        grown = base.buffer(gap_mm / 2, join_style="mitre", mitre_limit=1.0) if gap_mm > 0 else base
         shapes = _shapes(grown, angles, res)
         cells = min(int(s.mask.sum()) for s in shapes)
         spot = None
-        for k, sheet in enumerate([*open_sheets, None]):
-            if sheet is None:  # open a new sheet
-                sheet = _Open(np.zeros((rows, cols), dtype=bool), [])
-            elif sheet.occ.size - int(sheet.occ.sum()) < cells:
+        for k, sheet in enumerate([*open_sheets, _Open(np.zeros((rows, cols), dtype=bool), [])]):
+            if sheet.occ.size - sheet.used < cells:
                 continue
             best = None
             for shape in shapes:
@@ -402,22 +415,24 @@ def nest_pieces(
                     if best is None or key < best[0]:
                         best = (key, shape, found)
             if best is not None:
-                _key, shape, (row, col) = best
-                dx, dy = origin + (col - shape.j0) * res, origin + (row - shape.i0) * res
+                _, shape, (row, col) = best
+                dx = origin + (col - shape.j0) * res + shape.shift[0]
+                dy = origin + (row - shape.i0) * res + shape.shift[1]
                 spot = (k, sheet, shape.rotation_deg, dx, dy, shape.mask, row, col)
                 break
         if spot is None:
-            spot = _exact_fit(
-                geoms[i], grown, angles, origin, rows, cols, res, sheet_width_mm, sheet_height_mm, margin_mm
+            found_exact = _exact_fit(
+                geoms[i], grown, angles, origin, (rows, cols), res, margin_mm, sheet_width_mm, sheet_height_mm
             )
-            if spot is None:
+            if found_exact is None:
                 oversized.append(i)
                 continue
-            spot = (len(open_sheets), *spot)
+            spot = (len(open_sheets), _Open(np.zeros((rows, cols), dtype=bool), []), *found_exact)
         k, sheet, deg, dx, dy, mask, row, col = spot
         if k == len(open_sheets):
             open_sheets.append(sheet)
         sheet.occ[row : row + mask.shape[0], col : col + mask.shape[1]] |= mask
+        sheet.used = int(sheet.occ.sum())
         sheet.spectrum = None
         sheet.area_mm2 += geoms[i].area
         sheet.placements.append(Placement(pieces[i].id, k, deg, dx, dy))
@@ -429,8 +444,9 @@ def nest_pieces(
     ]
     for i in sorted(oversized):
         sheets.append(_own_sheet(pieces[i].id, geoms[i], angles, len(sheets), margin_mm))
-    placed = {p.id: p for s in sheets for p in s.placements}
-    _check([geoms[seen[pid]] for pid in placed], list(placed.values()), sheets, gap_mm, margin_mm)
+    index = {p.id: i for i, p in enumerate(pieces)}
+    placements = [p for s in sheets for p in s.placements]
+    _check([geoms[index[p.id]] for p in placements], placements, sheets, gap_mm, margin_mm)
     total = sum(s.width_mm * s.height_mm for s in sheets)
     return Nesting(
         sheets=tuple(sheets),
@@ -441,26 +457,22 @@ def nest_pieces(
     )
 
 
-def _exact_fit(geom, grown, angles, origin, rows, cols, res, width, height, margin):
+def _exact_fit(geom, grown, angles, origin, grid, res, margin, width, height):
     """A piece with too many cells for an empty sheet may still fit it exactly.
 
-    Returns (new sheet, rotation, dx, dy, mask, row, col) with the piece at the top-left
-    corner of the usable area and ``mask`` its cells there, clipped to the grid; or None.
+    Returns (rotation, dx, dy, cells, 0, 0) for the piece at the top-left corner of the
+    usable area of a new sheet, ``cells`` (the whole grid) marking its cells there; or None.
     """
-    import shapely
-
     for deg in angles:
-        minx, miny, maxx, maxy = _rotate(geom, deg).bounds
+        minx, miny, maxx, maxy = _move(geom, deg).bounds
         if maxx - minx <= width - 2 * margin + TOL_MM and maxy - miny <= height - 2 * margin + TOL_MM:
             dx, dy = margin - minx, margin - miny
-            shift = np.array([dx - origin, dy - origin])
-            moved = shapely.transform(_rotate(grown, deg), lambda p, shift=shift: p + shift)
-            cells, i0, j0 = _raster(moved, res)
-            mask = np.zeros((rows, cols), dtype=bool)
+            cells, i0, j0 = _raster(_move(grown, deg, (dx - origin, dy - origin)), res)
+            mask = np.zeros(grid, dtype=bool)
             r0, c0 = max(i0, 0), max(j0, 0)
-            r1, c1 = min(i0 + cells.shape[0], rows), min(j0 + cells.shape[1], cols)
+            r1, c1 = min(i0 + cells.shape[0], grid[0]), min(j0 + cells.shape[1], grid[1])
             mask[r0:r1, c0:c1] = cells[r0 - i0 : r1 - i0, c0 - j0 : c1 - j0]
-            return _Open(np.zeros((rows, cols), dtype=bool), []), deg, dx, dy, mask, 0, 0
+            return deg, dx, dy, mask, 0, 0
     return None
 
 
@@ -468,12 +480,12 @@ def _own_sheet(piece_id: str, geom, angles: Sequence[float], index: int, margin:
     """A sheet made to measure for one piece, in its rotation with the smallest bounding box."""
     best = None
     for deg in angles:
-        minx, miny, maxx, maxy = _rotate(geom, deg).bounds
-        size = (maxx - minx + 2 * margin, maxy - miny + 2 * margin)
-        if best is None or size[0] * size[1] < best[0][0] * best[0][1] - TOL_MM:
-            best = (size, deg, margin - minx, margin - miny)
+        minx, miny, maxx, maxy = _move(geom, deg).bounds
+        w, h = maxx - minx + 2 * margin, maxy - miny + 2 * margin
+        if best is None or w * h < best[0] * best[1] - TOL_MM:
+            best = (w, h, deg, margin - minx, margin - miny)
     assert best is not None
-    (w, h), deg, dx, dy = best
+    w, h, deg, dx, dy = best
     return Sheet(index, w, h, (Placement(piece_id, index, deg, dx, dy),), geom.area / (w * h), True)
 
 
@@ -481,15 +493,15 @@ def _check(geoms, placements, sheets, gap: float, margin: float) -> None:
     """Exact check of a finished layout; a failure is a bug in this module."""
     import shapely
 
-    placed = [
-        shapely.transform(g, lambda pts, p=p: place(pts, p)) for g, p in zip(geoms, placements, strict=True)
-    ]
+    placed = [_move(g, p.rotation_deg, (p.dx_mm, p.dy_mm)) for g, p in zip(geoms, placements, strict=True)]
     for g, p in zip(placed, placements, strict=True):
         s = sheets[p.sheet]
         minx, miny, maxx, maxy = g.bounds
         lo, hx, hy = margin - TOL_MM, s.width_mm - margin + TOL_MM, s.height_mm - margin + TOL_MM
         if minx < lo or miny < lo or maxx > hx or maxy > hy:
             raise AssertionError(f"nesting: piece {p.id!r} leaves the margins of sheet {p.sheet}")
+    if not placed:
+        return
     tree = shapely.STRtree(placed)
     near = tree.query(placed, predicate="dwithin", distance=max(gap - TOL_MM, 0.0))
     for a, b in near.T:
@@ -497,7 +509,7 @@ def _check(geoms, placements, sheets, gap: float, margin: float) -> None:
             continue
         # With no gap, touching is allowed and only overlap is an error.
         if gap > TOL_MM or placed[a].intersection(placed[b]).area > TOL_MM:
-            d = placed[a].distance(placed[b])
             raise AssertionError(
-                f"nesting: pieces {placements[a].id!r} and {placements[b].id!r} are {d:.4f} mm apart"
+                f"nesting: pieces {placements[a].id!r} and {placements[b].id!r} on sheet "
+                f"{placements[a].sheet} are {placed[a].distance(placed[b]):.6f} mm apart (gap {gap})"
             )

@@ -26,7 +26,11 @@ def _smooth(ring: np.ndarray, sigma_px: float) -> np.ndarray:
 
 
 def trace_rings(
-    mask: np.ndarray, *, pixel_mm: float, origin: tuple[int, int] = (0, 0), tolerance_mm: float = 0.05,
+    mask: np.ndarray,
+    *,
+    pixel_mm: float,
+    origin: tuple[int, int] = (0, 0),
+    tolerance_mm: float = 0.05,
     smooth_px: float = SMOOTH_PX,
 ) -> tuple[np.ndarray, list[np.ndarray]]:
     """Outer ring and holes of a single 4-connected piece.
@@ -57,8 +61,9 @@ def trace_rings(
     for ring in find_contours(mask.astype(np.uint8), 0.5):  # (n, 2) (row, col), closed
         if len(ring) < 4:
             continue
-        xy = np.column_stack([(ring[:-1, 1] + origin[1] + 0.5) * pixel_mm,
-                              (ring[:-1, 0] + origin[0] + 0.5) * pixel_mm])
+        xy = np.column_stack(
+            [(ring[:-1, 1] + origin[1] + 0.5) * pixel_mm, (ring[:-1, 0] + origin[0] + 0.5) * pixel_mm]
+        )
         xy = _smooth(xy, smooth_px * pixel_mm)
         closed = np.vstack([xy, xy[:1]])
         simple = approximate_polygon(closed, tolerance_mm)[:-1] if tolerance_mm > 0 else xy
@@ -78,7 +83,9 @@ def trace_rings(
     return outer, holes
 
 
-def label_spot(inside: np.ndarray, covered: np.ndarray, need_px: float) -> tuple[tuple[float, float] | None, float]:
+def label_spot(
+    inside: np.ndarray, covered: np.ndarray, need_px: float
+) -> tuple[tuple[float, float] | None, float]:
     """Best place for an engraved number: under the next layer if there is room, else anywhere.
 
     Returns the (row, col) of the spot and the free radius (px) there.
@@ -103,8 +110,14 @@ def label_spot(inside: np.ndarray, covered: np.ndarray, need_px: float) -> tuple
 
 
 def trace_slits(
-    inside: np.ndarray, local: np.ndarray, step: float, *, pixel_mm: float, origin: tuple[int, int] = (0, 0),
-    tolerance_mm: float = 0.05, min_mm: float = 2.0,
+    inside: np.ndarray,
+    local: np.ndarray,
+    step: float,
+    *,
+    pixel_mm: float,
+    origin: tuple[int, int] = (0, 0),
+    tolerance_mm: float = 0.05,
+    min_mm: float = 2.0,
 ) -> list[np.ndarray]:
     """Inner cuts of a piece: open paths along pixel edges where its local height jumps.
 

@@ -1,0 +1,129 @@
+# Madonna of the Meadow (Madonna del Prato), Raphael, 1506 - tactile study.
+# A layered depth diagram after Reichinger et al. (2011): the hand-drawn outline drawing
+# madonna/edges.svg splits the picture into closed areas; each area below is named by one seed
+# point, and the depth relations stack the areas into layers (sky at the bottom, the children and
+# Mary's hands on top). The drawing is a simplified study by the tactilemake team, not a tracing.
+# Left/right are as seen by the viewer: mary_arm_left is the arm on the viewer's left.
+name: madonna
+title: Madonna of the Meadow (tactile study)
+artist: after Raphael (drawing by the tactilemake team)
+year: 1506
+source:
+  edges: madonna/edges.svg
+width_mm: 300
+pixel_mm: 0.2
+areas:
+  # name: [x, y]   seed point in SVG user units (x right, y down), strictly inside the region, >= 8 units from any line
+  # sky, clouds and the distant landscape
+  sky: [999, 375]
+  cloud_left: [522, 136]
+  cloud_right: [1075, 173]
+  town: [1095, 657]
+  hills_far_left: [108, 700]
+  hills_far_right: [1399, 700]
+  tree_left_trunk: [233, 821]
+  tree_left_crown: [232, 372]
+  tree_right_trunk: [1284, 826]
+  tree_right_crown: [1286, 421]
+  lake: [372, 858]
+  # near hills, meadow, stream and foreground
+  hills_near_left: [441, 943]
+  hills_near_right: [1158, 941]
+  meadow: [1266, 1158]
+  stream: {seed: [810, 1819], bend: {planar: true}}
+  bank: [965, 1918]
+  flower_1: [110, 1420]
+  flower_2: [1390, 1300]
+  flower_3: [1080, 1926]
+  rock: [1373, 1658]
+  # the Madonna (mary_lap = upper part of the blue cloak, over her knees; mary_cloak = the part falling to the ground)
+  mary_veil: [826, 549]
+  mary_hair: [650, 412]
+  mary_face: [723, 464]
+  mary_neck: [736, 573]
+  mary_dress: [747, 812]
+  mary_lap: [664, 1066]
+  mary_cloak: [1069, 1545]
+  mary_foot: [778, 1703]
+  mary_arm_left: [601, 695]
+  mary_hand_left: [425, 1136]
+  # bends: the right arm bends down from the shoulder to the child (t: 2, C1 seams) and carries a
+  # cuff, a discontinuity on the bend; the stream is a planar ramp from the meadow up to the bank
+  mary_arm_right: {seed: [893, 699], bend: {t: 2}}
+  mary_cuff_right: {seed: [995, 1220], bend: true}
+  mary_hand_right: [998, 1293]
+  # the young St John, kneeling at left with his reed cross
+  john_head: [394, 1213]
+  john_hair: [359, 1164]
+  john_body: [393, 1561]
+  john_arm: [296, 1334]
+  john_leg: [597, 1514]
+  john_cross: [241, 1131]
+  # the infant Christ, standing on the cloak
+  christ_head: [849, 1123]
+  christ_hair: [883, 1073]
+  christ_body: [887, 1346]
+  christ_arm: [825, 1233]
+  christ_leg_left: [847, 1567]
+  christ_leg_right: [908, 1508]
+depth:
+  # one relation per line, names must be areas above:
+  #   "a > b"   a at least 1 layer above b (push-up)
+  #   "a >2 b"  a at least 2 layers above b
+  #   "a <1 b"  a exactly/at most 1 layer below b (pull-up, e.g. eyes below face)
+  #   "a = b"   same height
+  # resulting heights: sky 0; far hills, lake, clouds 1; near hills, stream, town, trunks 2;
+  # meadow, bank, crowns, veil 3; dress, cloak, hair, neck, foot, flowers, rock 4; lap, face,
+  # cross 5; children 6-7 (Christ's far leg 5); Mary's arms 6, right hand 7, left hand 8 (9 layers)
+  # background: sky 0, far hills 1, near hills 2, meadow 3
+  - cloud_left > sky
+  - cloud_right = cloud_left
+  - hills_far_left > sky
+  - hills_far_right = hills_far_left
+  - town > hills_far_right
+  - tree_left_trunk > hills_far_left
+  - tree_left_crown > tree_left_trunk
+  - tree_right_trunk > hills_far_right
+  - tree_right_crown > tree_right_trunk
+  - hills_near_left > hills_far_left
+  - hills_near_right > hills_far_right
+  - lake <1 hills_near_left
+  - meadow > hills_near_left
+  - meadow > hills_near_right
+  - bank > meadow
+  - flower_1 > meadow
+  - flower_2 > meadow
+  - flower_3 > bank
+  - rock > meadow
+  # the Madonna
+  - mary_cloak > meadow
+  - mary_foot > meadow
+  - mary_lap > mary_cloak
+  - mary_dress = mary_cloak
+  - mary_veil <1 mary_dress
+  - mary_hair > mary_veil
+  - mary_face > mary_hair
+  - mary_neck <1 mary_face
+  - mary_arm_left > mary_lap
+  - mary_cuff_right > mary_arm_right
+  # St John, kneeling in front of the lap
+  - john_body > mary_lap
+  - john_leg > john_body
+  - john_head > mary_lap
+  - john_hair > john_head
+  - john_arm > john_body
+  - john_cross >2 meadow
+  # the Christ child, standing on the cloak
+  - christ_body > mary_lap
+  - christ_head = christ_body
+  - christ_hair > christ_head
+  - christ_arm > christ_body
+  - christ_leg_right = christ_body
+  - christ_leg_left <1 christ_leg_right
+  - christ_leg_left > mary_cloak
+  # Mary's hands rest on the children
+  - mary_hand_left > john_hair
+  - mary_hand_left > mary_arm_left
+  - mary_hand_right > christ_body
+outputs:
+  - kind: layered-depth-diagram
