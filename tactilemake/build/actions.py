@@ -434,3 +434,50 @@ def manifest(job: Job) -> None:
             "layers": layers_out,
         },
     )
+
+
+def guide(job: Job) -> None:
+    """Assembly guide: one page per layer, SVG and one PDF of all pages."""
+    import numpy as np
+
+    from tactilemake.io.guide import GuidePiece, guide_page_svg, guide_pdf
+
+    data = read_pieces(job.input_dir("layers"))
+    key = job.key([data["key"]])
+    by_id = {p["id"]: p for p in data["pieces"]}
+    position = {pid: i for i, pid in enumerate(data["order"])}
+
+    def page_of(p: dict) -> int:
+        # A bent sheet goes on the page where its last support is glued.
+        return max([p["layer"], *(by_id[s]["layer"] for s in p["supports"])])
+
+    def piece(p: dict) -> GuidePiece:
+        label = p["label"]
+        return GuidePiece(
+            id=p["id"], outer=np.asarray(p["outer"]), holes=tuple(np.asarray(h) for h in p["holes"]),
+            role=p["role"], bent=p["bent"], supports=tuple(p["supports"]),
+            label_xy=(label["x_mm"], label["y_mm"]) if label else None,
+        )
+
+    pages = {}
+    for p in data["pieces"]:
+        pages.setdefault(page_of(p), []).append(p)
+    folder = job.out_dir / "guide"
+    svgs, wanted = [], set()
+    for level in sorted(pages):
+        here = sorted(pages[level], key=lambda p: position[p["id"]])
+        below = [piece(p) for p in data["pieces"] if p["role"] == "main" and page_of(p) == level - 1]
+        svg = guide_page_svg(
+            title=job.values["title"], layer=level, width_mm=data["width_mm"], height_mm=data["height_mm"],
+            below=below, pieces=[piece(p) for p in here], order=[p["id"] for p in here],
+            page_mm=(job.params["page_width_mm"], job.params["page_height_mm"]),
+        )
+        name = f"layer-{level:02d}.svg"
+        write_text(folder / name, svg)
+        wanted.add(name)
+        svgs.append(svg)
+    for stale in folder.glob("layer-*.svg"):
+        if stale.name not in wanted:
+            stale.unlink()
+    write_bytes(job.out_dir / "guide.pdf", guide_pdf(svgs))
+    write_text(folder / "inputs-sha256.txt", key + "\n")

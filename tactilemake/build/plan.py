@@ -23,17 +23,6 @@ from tactilemake.errors import InputError, SpecError, TactileError
 from tactilemake.recipes import RecipeSet
 from tactilemake.spec.model import SpecFile
 
-#: Bump a stage's number when its output changes for the same inputs.
-STAGE_VERSIONS = {
-    "areas": 2,
-    "heights": 2,
-    "relief": 1,
-    "layers": 2,
-    "layer-svgs": 2,
-    "preview": 2,
-    "manifest": 2,
-}
-
 
 @lru_cache(maxsize=1)
 def code_digest() -> str:
@@ -74,7 +63,6 @@ def plan_spec(spec: SpecFile, recipes: RecipeSet) -> list[PlannedTask]:
             upstream = [chain[s] for s in info.reads]
             config = {
                 "stage": info.name,
-                "version": STAGE_VERSIONS[info.name],
                 "code": code_digest(),
                 "format": step.format,
                 "params": stage_params,

@@ -118,6 +118,17 @@ STAGES: dict[str, StageInfo] = {
             writer=True,
         ),
         StageInfo(
+            "guide",
+            "tactilemake.build.actions:guide",
+            "assembly guide: a page per layer (SVG, and all pages as one PDF) with the gluing order",
+            params={"page_width_mm": float, "page_height_mm": float},
+            reads=("layers",),
+            spec_values=_title_values,
+            targets=("guide/", "guide.pdf"),
+            formats=("pdf",),
+            writer=True,
+        ),
+        StageInfo(
             "preview",
             "tactilemake.build.actions:preview",
             "height map preview PNG, one grey level per layer",

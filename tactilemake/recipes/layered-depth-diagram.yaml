@@ -18,6 +18,11 @@ stages:
     params:
       cut_stroke_mm: 0.01      # hairline: lasers read it as a vector cut
       engrave_stroke_mm: 0.2
+  - stage: guide
+    format: pdf
+    params:
+      page_width_mm: 297       # A4 landscape
+      page_height_mm: 210
   - stage: preview
     format: png
     params:
