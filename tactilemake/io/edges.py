@@ -60,12 +60,10 @@ def classify_rgb(rgb: np.ndarray) -> np.ndarray:
     return state
 
 
-def _check_size(rows: int, cols: int, shown: str) -> None:
+def _check_size(rows: int, cols: int, shown: str, fix: str) -> None:
     if rows * cols > MAX_IMAGE_PIXELS:
         raise InputError(
-            FIELD,
-            f"{shown} is {cols} x {rows} pixels, over the limit of {MAX_IMAGE_PIXELS:,} pixels; "
-            "scale the drawing down or raise pixel_mm",
+            FIELD, f"{shown} is {cols} x {rows} pixels, over the limit of {MAX_IMAGE_PIXELS:,} pixels; {fix}"
         )
 
 
@@ -77,8 +75,8 @@ def png_size(path: Path, shown: str) -> tuple[int, int]:
         with Image.open(path) as im:
             cols, rows = im.size
     except (UnidentifiedImageError, OSError) as exc:
-        raise InputError(FIELD, f"{shown} is not a readable image ({exc.__class__.__name__})") from None
-    _check_size(rows, cols, shown)
+        raise InputError(FIELD, f"{shown} is not a readable image; save it as PNG") from None
+    _check_size(rows, cols, shown, "scale the image down")
     return rows, cols
 
 
@@ -95,7 +93,7 @@ def read_png_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
             else:
                 state = classify_rgb(np.asarray(im.convert("RGB")))
     except OSError as exc:
-        raise InputError(FIELD, f"{shown} is not a readable image ({exc})") from None
+        raise InputError(FIELD, f"{shown} is not a readable image ({exc}); save it again as PNG") from None
     if pixel_mm is None:
         assert width_mm is not None
         pixel_mm = width_mm / cols
@@ -192,7 +190,7 @@ def read_svg_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
     cols = max(1, round(width_mm / pixel_mm))
     scale = cols / doc_w  # raster px per document px
     rows = max(1, round(doc_h * scale))
-    _check_size(rows, cols, shown)
+    _check_size(rows, cols, shown, "raise pixel_mm or lower width_mm")
     state = np.zeros((rows, cols), dtype=np.uint8)
     shapes = [e for e in svg.elements() if isinstance(e, se.Shape) and not isinstance(e, se.SVG)]
     # Bend fills first, so that strokes drawn over them stay borders.

@@ -2,15 +2,18 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
 from pydantic import (
+    AfterValidator,
     BaseModel,
     ConfigDict,
     Discriminator,
     Field,
+    PlainValidator,
     PositiveFloat,
     Tag,
     model_validator,
@@ -18,7 +21,21 @@ from pydantic import (
 
 from tactilemake.spec.relations import NAME, Relation
 
-AreaName = Annotated[str, Field(pattern=rf"^{NAME}$")]
+def _area_name(name: str) -> str:
+    if not re.fullmatch(NAME, name):
+        raise ValueError(
+            f"area name {name!r} is not an identifier; use letters, digits and _, not starting with a digit"
+        )
+    return name
+
+
+def _year(value: Any) -> Any:
+    if isinstance(value, bool) or not isinstance(value, int | str):
+        raise ValueError(f"expected a year such as 1506 or 'c. 1505', got {value!r}")
+    return value
+
+
+AreaName = Annotated[str, AfterValidator(_area_name)]
 
 
 class Frozen(BaseModel):
@@ -105,7 +122,7 @@ class SpecBase(Frozen):
     name: str = Field(pattern=r"^[a-z0-9][a-z0-9_-]*$")
     title: str
     artist: str | None = None
-    year: int | str | None = None
+    year: Annotated[int | str | None, PlainValidator(lambda v: v if v is None else _year(v))] = None
     source: Source
     width_mm: PositiveFloat | None = None
     pixel_mm: PositiveFloat | None = None

@@ -33,6 +33,34 @@ class Areas:
     group: np.ndarray  # (n_labels + 1,) int32: bend group of a bend area (1..), 0 for flat areas
 
 
+def interiors(state: np.ndarray) -> tuple[np.ndarray, int, int]:
+    """4-connected components of flat interiors, then of bend interiors, in one id space.
+
+    Returns the (H, W) int32 component map (0 on borders), the number of flat components
+    and the number of all components.
+    """
+    from scipy import ndimage
+
+    flat_comp, n_flat = ndimage.label(state == FLAT, structure=FOUR)
+    bend_comp, n_bend = ndimage.label(state == BEND, structure=FOUR)
+    comp = np.where(bend_comp > 0, bend_comp + n_flat, flat_comp).astype(np.int32)
+    return comp, n_flat, n_flat + n_bend
+
+
+def seed_problem(state: np.ndarray, comp: np.ndarray, r: int, c: int, owner: Mapping[int, str]) -> str | None:
+    """Why a seed pixel cannot name an area, or None if it can."""
+    rows, cols = state.shape
+    if not (0 <= r < rows and 0 <= c < cols):
+        return f"seed lies outside the edge image ({cols} x {rows} pixels); move it inside"
+    k = int(comp[r, c])
+    if k == 0:
+        kind = "bend border" if state[r, c] == BEND_BORDER else "border"
+        return f"seed lies on a {kind} pixel; move it into the interior of the area"
+    if k in owner:
+        return f"seed lies in the same area as {owner[k]!r}; an unbroken border must separate them"
+    return None
+
+
 def _first_pixel(comp: np.ndarray, k: int, sl: tuple[slice, slice]) -> tuple[int, int]:
     sub = comp[sl] == k
     r, c = np.unravel_index(int(np.argmax(sub)), sub.shape)
@@ -79,31 +107,13 @@ def label_areas(
         )
     if state.dtype == np.bool_:
         state = np.where(state, BORDER, FLAT).astype(np.uint8)
-    rows, cols = state.shape
-    # Flat and bend interiors are labelled apart; one id space: bend ids follow flat ids.
-    flat_comp, n_flat = ndimage.label(state == FLAT, structure=FOUR)
-    bend_comp, n_bend = ndimage.label(state == BEND, structure=FOUR)
-    comp = np.where(bend_comp > 0, bend_comp + n_flat, flat_comp).astype(np.int32)
-    n_comp = n_flat + n_bend
+    comp, n_flat, n_comp = interiors(state)
     owner: dict[int, str] = {}
     for name, (r, c) in seeds.items():
-        if not (0 <= r < rows and 0 <= c < cols):
-            raise InputError(
-                f"areas.{name}",
-                f"seed lies outside the edge image ({cols} x {rows} pixels); move it inside",
-            )
-        k = int(comp[r, c])
-        if k == 0:
-            kind = "bend border" if state[r, c] == BEND_BORDER else "border"
-            raise InputError(
-                f"areas.{name}", f"seed lies on a {kind} pixel; move it into the interior of the area"
-            )
-        if k in owner:
-            raise InputError(
-                f"areas.{name}",
-                f"seed lies in the same area as {owner[k]!r}; an unbroken border must separate them",
-            )
-        owner[k] = name
+        problem = seed_problem(state, comp, r, c, owner)
+        if problem:
+            raise InputError(f"areas.{name}", problem)
+        owner[int(comp[r, c])] = name
     by_name = {v: k for k, v in owner.items()}
     names = tuple(seeds)
     sizes = np.bincount(comp.ravel(), minlength=n_comp + 1)

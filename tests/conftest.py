@@ -1,0 +1,130 @@
+"""Shared fixtures: a tiny project written into tmp_path, and the CLI run in-process."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tactilemake.cli import main
+
+#: The tiny project's spec. Line numbers matter: error tests quote them.
+SPEC = """\
+title: Test
+pixel_mm: 0.5
+source:
+  edges: edges.png
+areas:
+  bg: [5, 5]
+  right: [45, 20]
+  box: [15, 15]
+depth:
+  - "right > bg"
+  - "box >2 bg"
+outputs:
+  - kind: layered-depth-diagram
+"""
+#: Heights the tiny project's depth relations give.
+HEIGHTS = {"bg": 0, "right": 1, "box": 2}
+#: Task names of a one-output spec called t, in plan order.
+TASKS = ["t:areas", "t:heights", "t:relief", "t:layers", "t:layer-svgs", "t:guide", "t:preview", "t:manifest"]
+#: The tasks among TASKS that write an output's files (the rest fill the shared build cache).
+WRITERS = ["t:layer-svgs", "t:guide", "t:preview", "t:manifest"]
+
+
+def tiny_edges() -> np.ndarray:
+    """(40, 60) bool, True on borders: a frame, a wall at col 30, a box in the left half.
+
+    Areas: bg (left half outside the box), right (cols 31..58), box (rows 11..18, cols 11..19).
+    """
+    border = np.zeros((40, 60), dtype=bool)
+    border[[0, -1], :] = True
+    border[:, [0, -1]] = True
+    border[:, 30] = True
+    border[10:20, [10, 20]] = True
+    border[[10, 19], 10:21] = True
+    return border
+
+
+def write_edges(path: Path, border: np.ndarray) -> None:
+    """Save a border mask as an edge PNG: black borders on white, 8-bit grey."""
+    from PIL import Image
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    Image.fromarray(np.where(border, 0, 255).astype(np.uint8)).save(path)
+
+
+@dataclass
+class Project:
+    """A project folder with specs/t.yaml and specs/edges.png."""
+
+    root: Path
+
+    @property
+    def spec(self) -> Path:
+        return self.root / "specs" / "t.yaml"
+
+    @property
+    def edges(self) -> Path:
+        return self.root / "specs" / "edges.png"
+
+    @property
+    def output(self) -> Path:
+        return self.root / "out" / "t" / "layered-depth-diagram"
+
+    def write(self, text: str) -> None:
+        self.spec.write_text(text, encoding="utf-8")
+
+    def edit(self, old: str, new: str) -> None:
+        """Replace ``old``, which must occur exactly once, in the spec."""
+        text = self.spec.read_text(encoding="utf-8")
+        assert text.count(old) == 1, f"{old!r} occurs {text.count(old)} times in the spec"
+        self.write(text.replace(old, new))
+
+    def manifest(self, output: str = "layered-depth-diagram") -> dict:
+        return json.loads((self.root / "out" / "t" / output / "manifest.json").read_text())
+
+
+def make_project(root: Path, spec: str = SPEC, border: np.ndarray | None = None) -> Project:
+    project = Project(root)
+    write_edges(project.edges, tiny_edges() if border is None else border)
+    project.write(spec)
+    return project
+
+
+@pytest.fixture
+def project(tmp_path: Path) -> Project:
+    """The tiny project (see SPEC and tiny_edges), not built yet."""
+    return make_project(tmp_path / "proj")
+
+
+@dataclass
+class Result:
+    code: int
+    out: str
+    err: str
+
+    def statuses(self) -> dict[str, str]:
+        """Task name -> status, from the stdout of ``build --json``."""
+        return {t["name"]: t["status"] for t in json.loads(self.out)["tasks"]}
+
+
+@pytest.fixture
+def cli(capsys):
+    """Run ``tactilemake ARGS`` in-process; return its exit code and what it printed."""
+
+    def run(*argv: str) -> Result:
+        capsys.readouterr()
+        code = main(list(argv))
+        captured = capsys.readouterr()
+        return Result(code, captured.out, captured.err)
+
+    return run
+
+
+def tree_bytes(folder: Path) -> dict[str, bytes]:
+    """Relative path -> content of every file under ``folder``."""
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
