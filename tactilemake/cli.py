@@ -98,11 +98,28 @@ def _plan(specs, recipes):
 
 
 def cmd_build(args, project: Path) -> int:
-    from tactilemake.build.runner import run_tasks
+    from tactilemake.build import stamp
+
+    spec_paths = _spec_paths(project, args.targets)
+    done = stamp.still_built(project, spec_paths)
+    if done is not None:  # nothing changed since the last complete build
+        if args.json:
+            print(json.dumps({"tasks": [{"name": n, "status": "up-to-date", "seconds": 0.0} for n in done]}))
+        print(f"built 0, up to date {len(done)}, failed 0", file=sys.stderr if args.json else sys.stdout)
+        return 0
+
+    from tactilemake.build.runner import run_tasks, written_files
 
     specs, recipes = _load(project, args.targets)
     tasks = _plan(specs, recipes)
     report = run_tasks(tasks, project, jobs=max(1, args.jobs), stream=sys.stderr if args.json else sys.stdout)
+    if report.ok:
+        from tactilemake.build import paths
+
+        # doit's own state too: if it is damaged or reset, the next build goes through doit.
+        read = [f for t in tasks for f in t.file_dep if not f.startswith(str(project / "out"))]
+        read.append(str(paths.state_file(project)))
+        stamp.record(project, spec_paths, read, written_files(tasks), [t.name for t in tasks])
     if args.json:
         print(json.dumps(report.as_json()))
     print(report.summary(), file=sys.stderr if args.json else sys.stdout)
@@ -151,11 +168,12 @@ def cmd_graph(args, project: Path) -> int:
 def cmd_clean(args, project: Path) -> int:
     import shutil
 
-    from tactilemake.build import paths
+    from tactilemake.build import paths, stamp
     from tactilemake.build.runner import forget
 
     specs, recipes = _load(project, args.targets)
     forget(_plan(specs, recipes), project)
+    stamp.forget(project)
     for spec in specs:
         folder = paths.spec_dir(project, spec.name)
         if folder.exists():

@@ -454,8 +454,12 @@ def guide(job: Job) -> None:
     def piece(p: dict) -> GuidePiece:
         label = p["label"]
         return GuidePiece(
-            id=p["id"], outer=np.asarray(p["outer"]), holes=tuple(np.asarray(h) for h in p["holes"]),
-            role=p["role"], bent=p["bent"], supports=tuple(p["supports"]),
+            id=p["id"],
+            outer=np.asarray(p["outer"]),
+            holes=tuple(np.asarray(h) for h in p["holes"]),
+            role=p["role"],
+            bent=p["bent"],
+            supports=tuple(p["supports"]),
             label_xy=(label["x_mm"], label["y_mm"]) if label else None,
         )
 
@@ -468,8 +472,13 @@ def guide(job: Job) -> None:
         here = sorted(pages[level], key=lambda p: position[p["id"]])
         below = [piece(p) for p in data["pieces"] if p["role"] == "main" and page_of(p) == level - 1]
         svg = guide_page_svg(
-            title=job.values["title"], layer=level, width_mm=data["width_mm"], height_mm=data["height_mm"],
-            below=below, pieces=[piece(p) for p in here], order=[p["id"] for p in here],
+            title=job.values["title"],
+            layer=level,
+            width_mm=data["width_mm"],
+            height_mm=data["height_mm"],
+            below=below,
+            pieces=[piece(p) for p in here],
+            order=[p["id"] for p in here],
             page_mm=(job.params["page_width_mm"], job.params["page_height_mm"]),
         )
         name = f"layer-{level:02d}.svg"

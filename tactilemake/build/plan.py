@@ -8,31 +8,18 @@ the spec values and parameters that stage reads, plus its upstream configuration
 from __future__ import annotations
 
 import glob
-import hashlib
 import importlib
 import os
 from dataclasses import dataclass
-from functools import lru_cache
-from pathlib import Path
 from typing import Any
 
 from tactilemake.build import paths
 from tactilemake.build.job import Job, digest
 from tactilemake.build.registry import STAGES
+from tactilemake.build.stamp import code_digest
 from tactilemake.errors import InputError, SpecError, TactileError
 from tactilemake.recipes import RecipeSet
 from tactilemake.spec.model import SpecFile
-
-
-@lru_cache(maxsize=1)
-def code_digest() -> str:
-    """Hash of tactilemake's own source: a changed stage must not leave stale outputs."""
-    root = Path(__file__).resolve().parents[1]
-    h = hashlib.sha256()
-    for path in sorted(root.rglob("*.py")) + sorted(root.rglob("*.yaml")):
-        h.update(str(path.relative_to(root)).encode())
-        h.update(path.read_bytes())
-    return h.hexdigest()
 
 
 @dataclass(frozen=True)

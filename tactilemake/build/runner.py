@@ -191,6 +191,18 @@ def run_tasks(
     return reporter.report
 
 
+def written_files(tasks: list[PlannedTask]) -> list[str]:
+    """Every file the tasks' targets hold now (the files inside folder targets too)."""
+    out = []
+    for task in tasks:
+        for target in task.targets:
+            if target.endswith("/"):
+                out += [str(p) for p in sorted(Path(target).rglob("*")) if p.is_file()]
+            else:
+                out.append(target)
+    return out
+
+
 def forget(tasks: list[PlannedTask], project: Path) -> None:
     """Drop the tasks' records from doit's state, so their next build runs them."""
     from doit.doit_cmd import DoitMain

@@ -74,7 +74,7 @@ def png_size(path: Path, shown: str) -> tuple[int, int]:
     try:
         with Image.open(path) as im:
             cols, rows = im.size
-    except (UnidentifiedImageError, OSError) as exc:
+    except (UnidentifiedImageError, OSError):
         raise InputError(FIELD, f"{shown} is not a readable image; save it as PNG") from None
     _check_size(rows, cols, shown, "scale the image down")
     return rows, cols

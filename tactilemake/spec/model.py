@@ -21,6 +21,7 @@ from pydantic import (
 
 from tactilemake.spec.relations import NAME, Relation
 
+
 def _area_name(name: str) -> str:
     if not re.fullmatch(NAME, name):
         raise ValueError(

@@ -11,6 +11,8 @@ import yaml
 from tactilemake.errors import SpecError
 
 Loc = tuple[str | int, ...]
+#: libyaml's parser where it is installed (about 10x faster), else the pure-Python one.
+_Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 @dataclass(frozen=True)
@@ -62,9 +64,10 @@ def read_yaml(path: Path, shown: str) -> YamlDoc:
         raise SpecError(shown, [(None, "", "file not found")]) from None
     except (OSError, UnicodeDecodeError) as exc:
         raise SpecError(shown, [(None, "", f"cannot read the file ({exc})")]) from None
+    loader = _Loader(text)
     try:
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text)
+        node = loader.get_single_node()  # one parse gives both the data and the line numbers
+        data = loader.construct_document(node) if node is not None else None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark
         line = mark.line + 1 if mark else None
@@ -72,6 +75,8 @@ def read_yaml(path: Path, shown: str) -> YamlDoc:
         raise SpecError(shown, [(line, "", f"invalid YAML: {problem}")]) from None
     except yaml.YAMLError as exc:
         raise SpecError(shown, [(None, "", f"invalid YAML: {exc}")]) from None
+    finally:
+        loader.dispose()
     lines: dict[Loc, int] = {(): 1}
     if node is not None:
         lines[()] = node.start_mark.line + 1

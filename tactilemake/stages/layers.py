@@ -189,17 +189,18 @@ def plan_sheets(
             continue
         cands = cands or [0]
 
-        def score(level: int) -> int:
-            # Shared border with outside areas present (and flat) on that layer: no cut needed there.
-            return sum(
+        # Shared border with outside areas present (and flat) on a layer: no cut needed there.
+        score = {
+            lv: sum(
                 c
                 for k in flats
-                if heights[k] - thickness[k] == level
+                if heights[k] - thickness[k] == lv
                 for q, c in neighbours.get(k, {}).items()
-                if q not in inside and heights[q] >= level
+                if q not in inside and heights[q] >= lv
             )
-
-        base = max(cands, key=lambda lv: (score(lv), -lv))
+            for lv in cands
+        }
+        base = max(cands, key=lambda lv: (score[lv], -lv))
         groups.append(SheetGroup(tuple(sorted(ks)), int(base), tuple(cands)))
     groups.sort(key=lambda s: s.labels)
     return groups, thickness

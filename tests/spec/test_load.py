@@ -148,11 +148,16 @@ def test_spec_must_be_a_mapping(project, text):
 
 
 def test_invalid_yaml_points_at_its_line(project):
+    import yaml
+
     project.write(SPEC + "  - [\n")
-    assert (
-        str(problems(project))
-        == "specs/t.yaml:15: invalid YAML: expected the node content, but found '<stream end>'"
+    # libyaml (used where installed) and PyYAML's pure-Python parser word it differently.
+    problem = (
+        "did not find expected node content"
+        if yaml.__with_libyaml__
+        else "expected the node content, but found '<stream end>'"
     )
+    assert str(problems(project)) == f"specs/t.yaml:15: invalid YAML: {problem}"
 
 
 def test_yaml_tags_cannot_make_objects(project):
