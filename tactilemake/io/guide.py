@@ -463,6 +463,7 @@ def _place_labels(
     Ids go inside their pieces first; only then do the pieces too small for theirs get a label
     outside, on a leader line, in the emptiest spot nearby.
     """
+    import shapely
     from shapely.geometry import LineString, Point, box
     from shapely.ops import nearest_points, polylabel, unary_union
 
@@ -512,7 +513,8 @@ def _place_labels(
                 if any(line.intersects(o) for o in placed) or any(line.intersects(o) for o in leaders):
                     continue  # a leader that crosses a label or another leader misleads
                 # Covering other pieces costs more than a longer leader line.
-                cost = b.intersection(layer).area / b.area * 50.0 + r
+                # clip_by_rect is far cheaper than a general intersection for a box.
+                cost = shapely.clip_by_rect(layer, *b.bounds).area / b.area * 50.0 + r
                 if best is None or cost < best[0]:
                     best = (cost, cx, cy, b, line)
         if best is not None:

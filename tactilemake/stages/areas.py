@@ -132,10 +132,11 @@ def label_areas(
     is_bend[0] = False
     # Bend groups: bend interiors (drawn or named) and bend borders that touch.
     red = state == BEND_BORDER
-    groups, _ = ndimage.label(is_bend[labels] | red, structure=FOUR)
     group = np.zeros(n_labels + 1, dtype=np.int32)
     bend_px = is_bend[labels]
-    group[labels[bend_px]] = groups[bend_px]
+    if is_bend.any():
+        groups, _ = ndimage.label(bend_px | red, structure=FOUR)
+        group[labels[bend_px]] = groups[bend_px]
     # Renumber groups 1.. in label order, so numbering does not depend on raster order.
     order = {g: i + 1 for i, g in enumerate(dict.fromkeys(int(g) for g in group[1:] if g))}
     group = np.array([order.get(int(g), 0) for g in group], dtype=np.int32)

@@ -206,13 +206,13 @@ def plan_sheets(
     return groups, thickness
 
 
-def _pieces_of(present: np.ndarray, local: np.ndarray, min_part_px: int = 0) -> tuple[np.ndarray, int]:
+def _pieces_of(present: np.ndarray, local: np.ndarray | None, min_part_px: int = 0) -> tuple[np.ndarray, int]:
     """Label pieces: 4-connected present pixels, cut where the local height jumps."""
     from scipy import ndimage
 
     coarse, n = ndimage.label(present, structure=FOUR)
-    if n == 0:
-        return coarse, 0
+    if n == 0 or local is None:
+        return coarse, n
     jump_h = present[:, :-1] & present[:, 1:] & (np.abs(local[:, :-1] - local[:, 1:]) >= CUT_STEP)
     jump_v = present[:-1, :] & present[1:, :] & (np.abs(local[:-1, :] - local[1:, :]) >= CUT_STEP)
     if not (jump_h.any() or jump_v.any()):
@@ -269,34 +269,46 @@ def _pieces_of(present: np.ndarray, local: np.ndarray, min_part_px: int = 0) -> 
 def layer_maps(
     relief: np.ndarray, labels: np.ndarray, groups: list[SheetGroup], thickness: np.ndarray
 ) -> tuple[int, callable]:
-    """Number of layers and a function giving (main, support) local maps of layer L (Algorithm 1)."""
+    """Number of layers and a function giving the parts of layer L (Algorithm 1).
+
+    The function returns ``[(role, present, local)]``: the pixels of the main and support
+    part and their local height (None where the part is flat everywhere).
+    """
+    from scipy import ndimage
+
     n = int(labels.max()) + 1
     base_of = np.full(n, -1, dtype=np.int64)
     for s in groups:
         base_of[list(s.labels)] = s.base
     in_group = base_of[labels] >= 0  # (H, W) bool
-    base = base_of[labels].astype(np.float32)
-    b = thickness.astype(np.float32)[labels]
-    h = relief
-    lifted = h - b - 1 + LIFT_EPS  # a sheet needs support up to here
-    top_index = int(np.floor(h[~in_group].max())) if (~in_group).any() else 0
+    # Flat areas outside bend groups: integer heights, compared as integers.
+    flat_h = np.where(in_group, -1, np.floor(relief + LIFT_EPS)).astype(np.int16)
+    top_index = int(flat_h.max())
+    box = None
     if groups:
+        box = ndimage.find_objects(in_group.astype(np.uint8))[0]
+        g_in = in_group[box]
+        base = base_of[labels[box]].astype(np.float32)
+        b = thickness.astype(np.float32)[labels[box]]
+        h = relief[box]
+        lifted = h - b - 1 + LIFT_EPS  # a sheet needs support up to here
+        sheet = h - base - b  # local height of the bent sheets
         top_index = max(
-            top_index,
-            int(max(s.base for s in groups) + thickness.max()),
-            int(np.floor(lifted[in_group].max())),
+            top_index, int(max(s.base for s in groups) + thickness.max()), int(np.floor(lifted[g_in].max()))
         )
 
-    def maps(level: int) -> tuple[np.ndarray, np.ndarray]:
-        main = np.full(h.shape, np.nan, dtype=np.float32)
-        support = np.full(h.shape, np.nan, dtype=np.float32)
-        main[~in_group & (h >= level)] = 0.0
-        if groups:
-            within = in_group & (base <= level) & (level <= base + b)
-            main[within] = (h - base - b)[within]
-            support[within & (lifted >= level)] = 0.0
-            main[in_group & ~within & (lifted >= level)] = 0.0
-        return main, support
+    def maps(level: int) -> list[tuple[str, np.ndarray, np.ndarray | None]]:
+        main = flat_h >= level
+        if box is None:
+            return [("main", main, None)]
+        within = g_in & (base <= level) & (level <= base + b)
+        main[box] |= within | (g_in & (lifted >= level))
+        local = np.zeros(main.shape, dtype=np.float32)
+        local[box][within] = sheet[within]
+        support = np.zeros(main.shape, dtype=bool)
+        support[box] = within & (lifted >= level)
+        bent = bool(np.abs(local[box][within]).max() > 1e-6) if within.any() else False
+        return [("main", main, local if bent else None), ("support", support, None)]
 
     return top_index + 1, maps
 
@@ -354,26 +366,33 @@ def extract_layers(
     count, maps = layer_maps(relief.astype(np.float32), labels, groups, thickness)
     top = np.full(relief.shape, -np.inf, dtype=np.float32)
     step = 4 if labels.size > 1_000_000 else 1
+    min_part = int(MIN_PART_MM2 / pixel_mm**2)
     pieces: list[Piece] = []
     stacks = []
+    parts = maps(0)
     for level in range(count):
-        main, support = maps(level)
-        above_main, _ = maps(level + 1) if level + 1 < count else (None, None)
-        covered = np.isfinite(above_main) if above_main is not None else np.zeros(labels.shape, bool)
-        for role, local in (("main", main), ("support", support)):
-            present = np.isfinite(local)
+        above = maps(level + 1) if level + 1 < count else None
+        covered = above[0][1] if above else np.zeros(labels.shape, dtype=bool)
+        for role, present, local in parts:
             if not present.any():
                 continue
-            np.maximum(top, np.where(present, level + local + 1, -np.inf), out=top)
-            plab, count_p = _pieces_of(present, np.nan_to_num(local), int(MIN_PART_MM2 / pixel_mm**2))
-            stacks.append((level, role, plab[::step, ::step].copy(), local[::step, ::step].copy()))
-            pieces += _cut(
-                plab, count_p, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm
+            if local is None:
+                np.maximum(top, level + 1, out=top, where=present)
+            else:
+                np.maximum(top, level + local + 1, out=top, where=present)
+            plab, count_p = _pieces_of(present, local, min_part)
+            coarse_local = (
+                local[::step, ::step]
+                if local is not None
+                else np.zeros(plab[::step, ::step].shape, dtype=np.float32)
             )
+            stacks.append((level, role, plab[::step, ::step].copy(), coarse_local.copy()))
+            pieces += _cut(plab, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm)
+        parts = above
     return Layers(tuple(pieces), tuple(groups), thickness.astype(np.int32), top, tuple(stacks), step)
 
 
-def _cut(plab, count, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm) -> list[Piece]:
+def _cut(plab, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm) -> list[Piece]:
     from scipy import ndimage
 
     out = []
@@ -390,13 +409,13 @@ def _cut(plab, count, local, labels, covered, level, role, pixel_mm, simplify_mm
             origin=(rs.start - 1, cs.start - 1),
             tolerance_mm=simplify_mm,
         )
-        vals = local[rs, cs][inside]
+        vals = local[rs, cs][inside] if local is not None else np.zeros(1, dtype=np.float32)
         slits = ()
-        if role == "main" and np.abs(vals).max() > 1e-6:
+        if np.abs(vals).max() > 1e-6:
             slits = tuple(
                 trace_slits(
                     inside,
-                    np.nan_to_num(local[rs, cs]),
+                    local[rs, cs],
                     CUT_STEP,
                     pixel_mm=pixel_mm,
                     origin=(rs.start, cs.start),

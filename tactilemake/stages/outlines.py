@@ -14,6 +14,17 @@ def signed_area(ring: np.ndarray) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
 
 
+def _simplify(xy: np.ndarray, tolerance_mm: float, make) -> np.ndarray:
+    """Douglas-Peucker through shapely (GEOS); rings come back without the repeated point."""
+    import shapely
+
+    geom = shapely.simplify(make(xy), tolerance_mm, preserve_topology=False)
+    out = shapely.get_coordinates(geom)
+    if make is shapely.linearrings:
+        out = out[:-1]
+    return out if len(out) >= (3 if make is shapely.linearrings else 2) else xy
+
+
 def _smooth(ring: np.ndarray, sigma_px: float) -> np.ndarray:
     """Gaussian smoothing along a closed (n, 2) ring, by arc length."""
     from scipy.ndimage import gaussian_filter1d
@@ -55,7 +66,8 @@ def trace_rings(
     holes : list of (m, 2) float ndarray
         Clockwise on screen.
     """
-    from skimage.measure import approximate_polygon, find_contours
+    import shapely
+    from skimage.measure import find_contours
 
     rings = []
     for ring in find_contours(mask.astype(np.uint8), 0.5):  # (n, 2) (row, col), closed
@@ -65,8 +77,7 @@ def trace_rings(
             [(ring[:-1, 1] + origin[1] + 0.5) * pixel_mm, (ring[:-1, 0] + origin[0] + 0.5) * pixel_mm]
         )
         xy = _smooth(xy, smooth_px * pixel_mm)
-        closed = np.vstack([xy, xy[:1]])
-        simple = approximate_polygon(closed, tolerance_mm)[:-1] if tolerance_mm > 0 else xy
+        simple = _simplify(xy, tolerance_mm, shapely.linearrings) if tolerance_mm > 0 else xy
         if len(simple) >= 3:
             rings.append(simple)
     if not rings:
@@ -92,7 +103,8 @@ def label_spot(
     """
     from scipy import ndimage
 
-    step = 2 if inside.size > 40_000 else 1  # half resolution is plenty to place a label
+    # A coarser grid is plenty to place a label and keeps big pieces cheap.
+    step = 4 if inside.size > 1_000_000 else 2 if inside.size > 40_000 else 1
     best: tuple[tuple[float, float] | None, float] = (None, 0.0)
     for region in (inside & covered, inside):
         sub = region[::step, ::step]
@@ -138,7 +150,7 @@ def trace_slits(
     list of (n, 2) float ndarray
         Polylines (x, y) in mm.
     """
-    from skimage.measure import approximate_polygon
+    import shapely
 
     min_px = min_mm / pixel_mm
     jh = inside[:, :-1] & inside[:, 1:] & (np.abs(local[:, :-1] - local[:, 1:]) >= step)
@@ -183,6 +195,6 @@ def trace_slits(
         pts = np.array(line, dtype=float)
         xy = np.column_stack([(pts[:, 1] + origin[1]) * pixel_mm, (pts[:, 0] + origin[0]) * pixel_mm])
         if len(xy) > 2:
-            xy = approximate_polygon(xy, tolerance_mm)
+            xy = _simplify(xy, tolerance_mm, shapely.linestrings)
         out.append(xy)
     return out
