@@ -5,8 +5,10 @@ Raster bottom-left fill. Each piece, grown by half the gap, is rasterised conser
 not overlap are at least ``gap_mm`` apart. Pieces go largest first onto the first sheet
 where they fit (first-fit decreasing); on a sheet every rotation is tried, and the free
 positions of each are found for the whole sheet at once by an FFT cross-correlation of the
-piece's cells with the sheet's occupied cells. The finished layout is checked exactly with
-shapely.
+piece's cells with the sheet's occupied cells. On a nearly full sheet, where most pieces
+fail, the few positions that leave room around the piece's deepest cell are tested one by
+one instead, which gives the same answer for less. The finished layout is checked exactly
+with shapely.
 
 Sheet coordinates are millimetres with the origin at the sheet's top-left corner, x to the
 right and y down, as in the piece outlines and in SVG.
@@ -16,7 +18,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -194,6 +196,12 @@ class _Shape:
     shift: tuple[float, float]
     half_turn_of: _Shape | None = None  # set when mask is that shape's mask turned by 180 degrees
     spectrum: np.ndarray | None = None  # FFT of the mask on the sheet's FFT grid
+    core: tuple[int, int, int] = field(init=False)  # (d, row, col): a mask cell of greatest depth
+
+    def __post_init__(self) -> None:
+        depth = _depth(self.mask)
+        r, c = np.unravel_index(int(np.argmax(depth)), depth.shape)
+        self.core = (int(depth[r, c]), int(r), int(c))
 
 
 @dataclass
@@ -202,9 +210,14 @@ class _Open:
 
     occ: np.ndarray  # (rows, cols) bool, occupied cells
     placements: list[Placement]
-    area_mm2: float = 0.0
+    areas_mm2: list[float] = field(default_factory=list)
     used: int = 0  # occupied cells
     spectrum: np.ndarray | None = None  # FFT of occ, None when stale
+    # Free cells by depth (see _depth), deepest first, from some earlier state of the sheet:
+    # cells only ever fill, so a stale list still holds every cell that is deep enough now.
+    # None until a piece fails here.
+    room: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None  # rows, cols, -depths
+    room_stale: bool = False
 
 
 def _shapes(grown, angles: Sequence[float], res: float) -> list[_Shape]:
@@ -264,19 +277,81 @@ def _hits(occ: np.ndarray, shape: _Shape, fft_shape: tuple[int, int], occ_f, mas
     return sf.irfft2(occ_f * mask_f, s=fft_shape, workers=-1)[h - 1 : rows, w - 1 : cols]
 
 
+def _depth(mask: np.ndarray) -> np.ndarray:
+    """Per cell of a mask, the chessboard distance to the nearest cell outside it (0 outside).
+
+    A cell of depth d has the whole (2d - 1)-cell square around it in the mask. So where a
+    mask fits, its cell of depth d lies on a free cell of depth at least d.
+    """
+    from scipy import ndimage
+
+    return ndimage.distance_transform_cdt(np.pad(mask, 1), metric="chessboard")[1:-1, 1:-1]
+
+
+def _room(occ: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Free cells of a sheet as (rows, cols, -depths), deepest first (ties in raster order)."""
+    neg = -_depth(~occ).ravel()
+    order = np.argsort(neg, kind="stable")
+    r, c = np.unravel_index(order, occ.shape)
+    return r, c, neg[order]
+
+
+#: Most cells (candidates x mask cells) worth testing one by one instead of by FFT.
+DIRECT_CELLS = 2_000_000
+
+
+def _fit_direct(sheet: _Open, shape: _Shape) -> tuple[int, int] | bool | None:
+    """Like :func:`_fit`, testing only positions that put the mask's core on deep free cells.
+
+    Returns False when there are too many such positions to be worth it.
+    """
+    from numpy.lib.stride_tricks import sliding_window_view
+
+    assert sheet.room is not None
+    rows, cols = sheet.occ.shape
+    h, w = shape.mask.shape
+    d, a, b = shape.core
+    room_r, room_c, neg = sheet.room
+    n = int(np.searchsorted(neg, -d, side="right"))  # cells of depth >= d
+    if n * h * w > 4 * DIRECT_CELLS:  # most will not be valid positions, but not that many
+        return False
+    r, c = room_r[:n] - a, room_c[:n] - b
+    ok = (r >= 0) & (c >= 0) & (r <= rows - h) & (c <= cols - w)
+    r, c = r[ok], c[ok]
+    if len(r) * h * w > DIRECT_CELLS:
+        return False
+    order = np.lexsort((r, c))  # left-most column, then top-most row, as _fit
+    r, c = r[order], c[order]
+    windows = sliding_window_view(sheet.occ, (h, w))
+    step = max(1, 20_000 // (h * w))
+    for k in range(0, len(r), step):
+        clash = (windows[r[k : k + step], c[k : k + step]] & shape.mask).any(axis=(1, 2))
+        if not clash.all():
+            first = k + int(np.argmin(clash))
+            return int(r[first]), int(c[first])
+    return None
+
+
 def _fit(sheet: _Open, shape: _Shape, fft_shape: tuple[int, int]) -> tuple[int, int] | None:
     """Left-most, then top-most, free (row, col) for a shape's mask on a sheet, or None."""
     rows, cols = sheet.occ.shape
     h, w = shape.mask.shape
     if h > rows or w > cols:
         return None
+    if sheet.room is not None:
+        # A nearly full sheet has few deep free cells; testing the positions they allow is
+        # far cheaper than an FFT of the whole sheet, and finds the same spot.
+        found = _fit_direct(sheet, shape)
+        if found is not False:
+            return found
     source = shape.half_turn_of or shape
     if sheet.spectrum is None:
         sheet.spectrum = _spectrum(sheet.occ, fft_shape, np.float32)
     if source.spectrum is None:
         source.spectrum = _spectrum(source.mask, fft_shape, np.float32)
-    # float32 FFTs are twice as fast; their rounding (~1e-3 cells here) cannot reach 0.5,
-    # but the chosen spot is checked exactly and float64 is the fallback all the same.
+    # float32 FFTs are twice as fast and their rounding (< 0.05 cells even for a sheet-sized
+    # piece) stays well under 0.5; the chosen spot is checked exactly all the same, with
+    # float64 as the fallback.
     for spectra in (
         lambda: (sheet.spectrum, source.spectrum),
         lambda: (_spectrum(sheet.occ, fft_shape, np.float64), _spectrum(source.mask, fft_shape, np.float64)),
@@ -290,6 +365,20 @@ def _fit(sheet: _Open, shape: _Shape, fft_shape: tuple[int, int]) -> tuple[int, 
         if not (sheet.occ[row : row + h, col : col + w] & shape.mask).any():
             return row, col
     raise AssertionError("nesting: the FFT collision test disagrees with the occupancy grid")
+
+
+def _best_spot(sheet: _Open, shapes: list[_Shape], fft_shape: tuple[int, int]):
+    """(shape, row, col) of the best rotation's spot on a sheet, or None where none fits."""
+    best = None
+    for shape in shapes:
+        found = _fit(sheet, shape, fft_shape)
+        if found is not None:
+            h, w = shape.mask.shape
+            # Of the rotations, keep the one reaching least far right, then down.
+            key = (found[1] + w, found[0] + h)
+            if best is None or key < best[0]:
+                best = (key, shape, *found)
+    return None if best is None else best[1:]
 
 
 def _check_args(pieces, sheet_width_mm, sheet_height_mm, gap_mm, margin_mm, rotations, resolution_mm):
@@ -386,6 +475,8 @@ def nest_pieces(
     origin = margin_mm - gap_mm / 2
     rows = math.floor((sheet_height_mm - 2 * margin_mm + gap_mm) / res + 1e-9)
     cols = math.floor((sheet_width_mm - 2 * margin_mm + gap_mm) / res + 1e-9)
+    if rows < 1 or cols < 1:
+        raise ValueError(f"resolution_mm {res} is coarser than the usable part of the sheet")
     fft_shape = (sf.next_fast_len(rows, real=True), sf.next_fast_len(cols, real=True))
 
     open_sheets: list[_Open] = []
@@ -405,21 +496,16 @@ def nest_pieces(
         for k, sheet in enumerate([*open_sheets, _Open(np.zeros((rows, cols), dtype=bool), [])]):
             if sheet.occ.size - sheet.used < cells:
                 continue
-            best = None
-            for shape in shapes:
-                found = _fit(sheet, shape, fft_shape)
-                if found is not None:
-                    h, w = shape.mask.shape
-                    # Of the rotations, keep the one reaching least far right, then down.
-                    key = (found[1] + w, found[0] + h)
-                    if best is None or key < best[0]:
-                        best = (key, shape, found)
+            best = _best_spot(sheet, shapes, fft_shape)
             if best is not None:
-                _, shape, (row, col) = best
+                shape, row, col = best
                 dx = origin + (col - shape.j0) * res + shape.shift[0]
                 dy = origin + (row - shape.i0) * res + shape.shift[1]
                 spot = (k, sheet, shape.rotation_deg, dx, dy, shape.mask, row, col)
                 break
+            if sheet.room is None or sheet.room_stale:
+                # The sheet is getting full: from now on try the shortcut of _fit_direct.
+                sheet.room, sheet.room_stale = _room(sheet.occ), False
         if spot is None:
             found_exact = _exact_fit(
                 geoms[i], grown, angles, origin, (rows, cols), res, margin_mm, sheet_width_mm, sheet_height_mm
@@ -434,12 +520,20 @@ def nest_pieces(
         sheet.occ[row : row + mask.shape[0], col : col + mask.shape[1]] |= mask
         sheet.used = int(sheet.occ.sum())
         sheet.spectrum = None
-        sheet.area_mm2 += geoms[i].area
+        sheet.room_stale = True
+        sheet.areas_mm2.append(geoms[i].area)
         sheet.placements.append(Placement(pieces[i].id, k, deg, dx, dy))
 
     sheet_area = sheet_width_mm * sheet_height_mm
     sheets = [
-        Sheet(k, sheet_width_mm, sheet_height_mm, tuple(s.placements), s.area_mm2 / sheet_area, False)
+        Sheet(
+            k,
+            sheet_width_mm,
+            sheet_height_mm,
+            tuple(s.placements),
+            math.fsum(s.areas_mm2) / sheet_area,
+            False,
+        )
         for k, s in enumerate(open_sheets)
     ]
     for i in sorted(oversized):
@@ -450,7 +544,8 @@ def nest_pieces(
     total = sum(s.width_mm * s.height_mm for s in sheets)
     return Nesting(
         sheets=tuple(sheets),
-        utilisation=sum(g.area for g in geoms) / total if total else 0.0,
+        # fsum: exact, so the figure does not depend on the order pieces came in.
+        utilisation=math.fsum(g.area for g in geoms) / total if total else 0.0,
         oversized=tuple(pieces[i].id for i in sorted(oversized)),
         gap_mm=gap_mm,
         margin_mm=margin_mm,

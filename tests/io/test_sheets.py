@@ -25,6 +25,7 @@ PIECES = [
     NestPiece("1.2", rect(100, 100, 400, 10)),
     NestPiece("2.1", np.array([[0, 0], [100, 0], [0, 60.0]])),
 ]
+SLITS = {"1.1": [np.array([[35.0, 45.0], [45.0, 50.0], [50.0, 60.0]])]}  # in the frame's solid part
 ENGRAVINGS = {
     "1.1": [np.array(s) for s in text_strokes("1.1", (40, 50), 4.0)],
     "2.1": [np.array(s) for s in text_strokes("2.1", (30, 20), 4.0)],
@@ -43,34 +44,37 @@ def test_layout_used_by_these_tests(nesting):
 
 
 def cut_order(nesting):
-    """Rings in the order the sheet must be cut: the triangle in the hole first."""
+    """(points, closed) in the order the sheet must be cut: the triangle in the hole first,
+    then the frame's slit, hole and outline."""
     by_id = {p.id: p for p in PIECES}
     out = []
     for pid in ("2.1", "1.1", "1.2"):
         p = nesting.placement(pid)
-        out += [place(h, p) for h in by_id[pid].holes] + [place(by_id[pid].outer, p)]
+        out += [(place(s, p), False) for s in SLITS.get(pid, [])]
+        out += [(place(h, p), True) for h in by_id[pid].holes] + [(place(by_id[pid].outer, p), True)]
     return out
 
 
 def path_points(d):
     assert d[0] == "M"
-    body = d[1:].rstrip("Z")
+    body = d[1:].removesuffix("Z")
     return np.array([[float(v) for v in xy.split(",")] for xy in body.split()])
 
 
 def test_svg_is_the_sheet_at_true_scale_with_layers(nesting):
-    root = ET.fromstring(sheet_svg(PIECES, nesting, 0, engravings=ENGRAVINGS, metadata={"spec": "x.yaml"}))
+    svg = sheet_svg(PIECES, nesting, 0, engravings=ENGRAVINGS, slits=SLITS, metadata={"spec": "x.yaml"})
+    root = ET.fromstring(svg)
     assert (root.get("width"), root.get("height"), root.get("viewBox")) == ("250mm", "320mm", "0 0 250 320")
     groups = root.findall(f"{SVG}g")
     assert [g.get("id") for g in groups] == ["engrave", "cut"]
     engrave, cut = groups
     assert cut.get("stroke") == "#ff0000" and engrave.get("stroke") == "#0000ff"
     cuts = [p.get("d") for p in cut.findall(f"{SVG}path")]
-    assert all(d.endswith("Z") for d in cuts)
     expected = cut_order(nesting)
-    assert len(cuts) == len(expected) == 4
-    for d, ring in zip(cuts, expected, strict=True):
-        np.testing.assert_allclose(path_points(d), ring, atol=5e-4)
+    assert len(cuts) == len(expected) == 5
+    for d, (points, closed) in zip(cuts, expected, strict=True):
+        assert d.endswith("Z") == closed
+        np.testing.assert_allclose(path_points(d), points, atol=5e-4)
     strokes = [p.get("d") for p in engrave.findall(f"{SVG}path")]
     assert len(strokes) == len(ENGRAVINGS["1.1"]) + len(ENGRAVINGS["2.1"])
     assert not any(d.endswith("Z") for d in strokes)
@@ -92,7 +96,7 @@ def test_svg_of_an_oversized_sheet_has_its_own_size():
 
 def test_dxf_round_trip(nesting, tmp_path):
     path = tmp_path / "sheet.dxf"
-    path.write_bytes(sheet_dxf(PIECES, nesting, 0, engravings=ENGRAVINGS))
+    path.write_bytes(sheet_dxf(PIECES, nesting, 0, engravings=ENGRAVINGS, slits=SLITS))
     doc = ezdxf.readfile(path)
     assert doc.header["$INSUNITS"] == 4
     assert {(layer.dxf.name, layer.dxf.color) for layer in doc.layers} >= {("CUT", 1), ("ENGRAVE", 5)}
@@ -101,12 +105,13 @@ def test_dxf_round_trip(nesting, tmp_path):
     cuts = [e for e in entities if e.dxf.layer == "CUT"]
     strokes = [e for e in entities if e.dxf.layer == "ENGRAVE"]
     assert len(entities) == len(cuts) + len(strokes)
-    assert (len(cuts), len(strokes)) == (4, len(ENGRAVINGS["1.1"]) + len(ENGRAVINGS["2.1"]))
-    assert all(e.closed and e.dxf.color == 1 for e in cuts)
+    assert (len(cuts), len(strokes)) == (5, len(ENGRAVINGS["1.1"]) + len(ENGRAVINGS["2.1"]))
+    assert all(e.dxf.color == 1 for e in cuts)
     assert not any(e.closed for e in strokes) and all(e.dxf.color == 5 for e in strokes)
     flip = np.array([[1.0, -1.0]])
-    for e, ring in zip(cuts, cut_order(nesting), strict=True):
-        np.testing.assert_allclose(np.array(e.get_points("xy")), ring * flip + [0, 320], atol=1e-6, rtol=0)
+    for e, (points, closed) in zip(cuts, cut_order(nesting), strict=True):
+        assert e.closed == closed
+        np.testing.assert_allclose(np.array(e.get_points("xy")), points * flip + [0, 320], atol=1e-6, rtol=0)
     line = place(ENGRAVINGS["2.1"][0], nesting.placement("2.1"))
     np.testing.assert_allclose(
         np.array(strokes[0].get_points("xy")), line * flip + [0, 320], atol=1e-6, rtol=0
@@ -114,13 +119,14 @@ def test_dxf_round_trip(nesting, tmp_path):
 
 
 def test_dxf_bytes_are_identical_across_writes(nesting):
-    first = sheet_dxf(PIECES, nesting, 0, engravings=ENGRAVINGS)
-    assert sheet_dxf(PIECES, nesting, 0, engravings=ENGRAVINGS) == first
+    first = sheet_dxf(PIECES, nesting, 0, engravings=ENGRAVINGS, slits=SLITS)
+    assert sheet_dxf(PIECES, nesting, 0, engravings=ENGRAVINGS, slits=SLITS) == first
     assert b"$TDCREATE" in first and b"{00000000-0000-0000-0000-000000000000}" in first
 
 
 def test_dxf_bytes_are_identical_across_processes():
-    # ezdxf orders part of the file by set iteration, which hangs on the string hash seed.
+    # ezdxf orders part of the file by set iteration, which hangs on the string hash seed;
+    # seeds 1 and 4 gave different bytes before sheet_dxf fixed that order.
     script = (
         "import hashlib, numpy as np\n"
         "from tactilemake.stages.nesting import NestPiece, nest_pieces\n"
@@ -136,7 +142,7 @@ def test_dxf_bytes_are_identical_across_processes():
             capture_output=True,
             text=True,
         ).stdout
-        for seed in ("1", "2", "3")
+        for seed in ("1", "4")
     }
     assert len(digests) == 1
 
@@ -151,6 +157,8 @@ def test_dxf_bytes_are_identical_across_processes():
             {"engravings": {"1.2": [np.zeros((1, 2))]}},
             "engravings['1.2'][0] must be (k >= 2, 2), got (1, 2)",
         ),
+        (0, {"slits": {"1.2": [[0, 0], [1, 1]]}}, "slits['1.2'][0] must be (k >= 2, 2), got (2,)"),
+        (0, {"slits": {"x": []}}, "slits name unknown pieces: 'x'"),
     ],
 )
 def test_bad_arguments_are_named(nesting, sheet, kwargs, message):

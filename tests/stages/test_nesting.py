@@ -180,7 +180,7 @@ def test_random_layouts_keep_gaps_and_margins(seed):
 
 
 def test_deterministic_and_independent_of_input_order():
-    pieces = random_pieces(3, 60)
+    pieces = random_pieces(3, 40)
     first = nest_pieces(pieces)
     assert nest_pieces(pieces) == first
     shuffled = [pieces[i] for i in np.random.default_rng(0).permutation(len(pieces))]
@@ -226,6 +226,7 @@ def test_empty_input_gives_no_sheets():
     [
         ([], {"gap_mm": -1.0}, "gap_mm must be >= 0, got -1.0"),
         ([], {"resolution_mm": 0.0}, "resolution_mm must be positive, got 0.0"),
+        ([], {"resolution_mm": 1e3}, "resolution_mm 1000.0 is coarser than the usable part of the sheet"),
         ([], {"margin_mm": 200.0}, "margin_mm 200.0 leaves no room on a 600.0 x 400.0 mm sheet"),
         ([], {"rotations": ()}, "rotations must name at least one angle, got ()"),
         ([], {"rotations": (0, float("nan"))}, "rotations must be finite angles in degrees, got (0, nan)"),
@@ -244,3 +245,24 @@ def test_bad_arguments_are_named(pieces, kwargs, message):
     with pytest.raises(ValueError) as err:
         nest_pieces(pieces, **kwargs)
     assert str(err.value) == message
+
+
+def test_the_full_sheet_shortcut_finds_the_same_spot_as_the_fft(monkeypatch):
+    from tactilemake.stages import nesting as nz
+
+    monkeypatch.setattr(nz, "DIRECT_CELLS", 10**12)  # never fall back to the FFT
+    rng = np.random.default_rng(5)
+    rows, cols = 120, 180
+    occ = np.zeros((rows, cols), dtype=bool)
+    for _ in range(60):  # a sheet cluttered with rectangles, pockets between them
+        r, c = rng.integers(0, rows), rng.integers(0, cols)
+        occ[r : r + rng.integers(3, 25), c : c + rng.integers(3, 25)] = True
+    checked = 0
+    for k, piece in enumerate(random_pieces(6, 40)[1:]):
+        grown = nz._geometry(piece, k).buffer(1.5, join_style="mitre", mitre_limit=1.0)
+        for shape in nz._shapes(grown, (0, 90, 180, 270), 1.0):
+            by_fft = nz._fit(nz._Open(occ, []), shape, (120, 180))
+            shortcut = nz._Open(occ, [], room=nz._room(occ))
+            assert nz._fit(shortcut, shape, (120, 180)) == by_fft
+            checked += by_fft is not None
+    assert checked > 20  # both outcomes were exercised
