@@ -30,9 +30,20 @@ outputs:
 #: Heights the tiny project's depth relations give.
 HEIGHTS = {"bg": 0, "right": 1, "box": 2}
 #: Task names of a one-output spec called t, in plan order.
-TASKS = ["t:areas", "t:heights", "t:relief", "t:layers", "t:layer-svgs", "t:guide", "t:preview", "t:manifest"]
+TASKS = [
+    "t:areas",
+    "t:heights",
+    "t:relief",
+    "t:layers",
+    "t:nest",
+    "t:sheets",
+    "t:layer-svgs",
+    "t:guide",
+    "t:preview",
+    "t:manifest",
+]
 #: The tasks among TASKS that write an output's files (the rest fill the shared build cache).
-WRITERS = ["t:layer-svgs", "t:guide", "t:preview", "t:manifest"]
+WRITERS = ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest"]
 
 
 def tiny_edges() -> np.ndarray:

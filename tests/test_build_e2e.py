@@ -200,7 +200,7 @@ def test_rewriting_the_same_edge_image_changes_nothing(cli, project):
 def test_editing_the_title_rewrites_only_files_that_show_it(cli, project):
     build(cli, project)
     project.edit("title: Test", "title: Madonna")
-    assert ran(cli, project) == ["t:layer-svgs", "t:guide", "t:manifest"]
+    assert ran(cli, project) == ["t:sheets", "t:layer-svgs", "t:guide", "t:manifest"]
     assert project.manifest()["title"] == "Madonna"
 
 

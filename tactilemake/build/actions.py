@@ -394,6 +394,8 @@ def preview(job: Job) -> None:
 def manifest(job: Job) -> None:
     data = read_pieces(job.input_dir("layers"))
     solved = read_json(job.input_dir("heights") / "heights.json")["heights"]
+    nested, _ = read_nesting(job.input_dir("nest"))
+    where = {pid: (sh["index"] + 1, rot) for sh in nested["sheets"] for pid, rot, _, _ in sh["placements"]}
     p = job.params
     layers_out = []
     for layer, role in sheet_names(data["pieces"]):
@@ -407,6 +409,7 @@ def manifest(job: Job) -> None:
                 "pieces": len(pieces),
                 "bent_pieces": [q["id"] for q in pieces if q["bent"]],
                 "unlabelled_pieces": [q["id"] for q in pieces if not q["label"]],
+                "on_sheets": sorted({where[q["id"]][0] for q in pieces}),
                 "areas": sorted({a for q in pieces for a in q["areas"]}),
             }
         )
@@ -421,11 +424,20 @@ def manifest(job: Job) -> None:
             "year": v["year"],
             "kind": "layered-depth-diagram",
             "generator": job.metadata("")["generator"],
-            "inputs_sha256": job.key([data["key"]]),
+            "inputs_sha256": job.key([data["key"], nested["key"]]),
             "size_mm": [data["width_mm"], data["height_mm"]],
             "layer_mm": p["layer_mm"],
             "total_height_mm": round(len(levels) * p["layer_mm"], 3),
             "pieces": len(data["pieces"]),
+            "sheet_mm": nested["sheet_mm"],
+            "sheets": len(nested["sheets"]),
+            "sheet_files": [f"sheets/sheet-{sh['index'] + 1:02d}.svg" for sh in nested["sheets"]],
+            "material_utilisation": nested["utilisation"],
+            "sheet_utilisation": [sh["utilisation"] for sh in nested["sheets"]],
+            "oversized_pieces": nested["oversized"],
+            "piece_sheets": {
+                pid: {"sheet": sheet, "rotation_deg": rot} for pid, (sheet, rot) in where.items()
+            },
             "heights": solved,
             "bend_groups": data["bend_groups"],
             "unnamed_areas": data["unnamed"],
@@ -490,3 +502,121 @@ def guide(job: Job) -> None:
             stale.unlink()
     write_bytes(job.out_dir / "guide.pdf", guide_pdf(svgs))
     write_text(folder / "inputs-sha256.txt", key + "\n")
+
+
+# -- nesting and sheets -------------------------------------------------------------------------------
+
+
+def _nest_pieces(data: dict) -> list:
+    import numpy as np
+
+    from tactilemake.stages.nesting import NestPiece
+
+    return [
+        NestPiece(p["id"], np.asarray(p["outer"]), tuple(np.asarray(h) for h in p["holes"]))
+        for p in data["pieces"]
+    ]
+
+
+def nest(job: Job) -> None:
+    from tactilemake.stages.nesting import nest_pieces
+
+    data = read_pieces(job.input_dir("layers"))
+    p = job.params
+    rotations = (0, 90, 180, 270) if p["rotate"] else (0,)
+    result = nest_pieces(
+        _nest_pieces(data),
+        sheet_width_mm=p["sheet_width_mm"],
+        sheet_height_mm=p["sheet_height_mm"],
+        gap_mm=p["kerf_mm"] + p["spacing_mm"],
+        margin_mm=p["margin_mm"],
+        rotations=rotations,
+        resolution_mm=p["resolution_mm"],
+    )
+    write_json(
+        job.out_dir / "nest.json",
+        {
+            "key": job.key([data["key"]]),
+            "sheet_mm": [p["sheet_width_mm"], p["sheet_height_mm"]],
+            "gap_mm": result.gap_mm,
+            "margin_mm": result.margin_mm,
+            "utilisation": round(result.utilisation, 4),
+            "oversized": list(result.oversized),
+            "sheets": [
+                {
+                    "index": sh.index,
+                    "width_mm": sh.width_mm,
+                    "height_mm": sh.height_mm,
+                    "utilisation": round(sh.utilisation, 4),
+                    "oversized": sh.oversized,
+                    "placements": [
+                        [pl.id, pl.rotation_deg, round(pl.dx_mm, 4), round(pl.dy_mm, 4)]
+                        for pl in sh.placements
+                    ],
+                }
+                for sh in result.sheets
+            ],
+        },
+    )
+
+
+def read_nesting(folder: Path):
+    from tactilemake.stages.nesting import Nesting, Placement, Sheet
+
+    data = read_json(folder / "nest.json")
+    sheets = tuple(
+        Sheet(
+            sh["index"],
+            sh["width_mm"],
+            sh["height_mm"],
+            tuple(Placement(pid, sh["index"], rot, dx, dy) for pid, rot, dx, dy in sh["placements"]),
+            sh["utilisation"],
+            sh["oversized"],
+        )
+        for sh in data["sheets"]
+    )
+    return data, Nesting(
+        sheets, data["utilisation"], tuple(data["oversized"]), data["gap_mm"], data["margin_mm"]
+    )
+
+
+def sheets(job: Job) -> None:
+    """Nested cut sheets: one SVG and/or one DXF per sheet."""
+    import numpy as np
+
+    from tactilemake.io.sheets import sheet_dxf, sheet_svg
+
+    data = read_pieces(job.input_dir("layers"))
+    meta, nesting = read_nesting(job.input_dir("nest"))
+    key = job.key([data["key"], meta["key"]])
+    pieces = _nest_pieces(data)
+    engravings = {p["id"]: [np.asarray(s) for s in engraving(p)] for p in data["pieces"] if p["label"]}
+    slits = {p["id"]: [np.asarray(s) for s in p["slits"]] for p in data["pieces"] if p["slits"]}
+    formats = job.format.split("+")
+    folder = job.out_dir / "sheets"
+    wanted = set()
+    for sheet in nesting.sheets:
+        stem = f"sheet-{sheet.index + 1:02d}"
+        if "svg" in formats:
+            svg = sheet_svg(
+                pieces,
+                nesting,
+                sheet.index,
+                engravings=engravings,
+                slits=slits,
+                title=f"{job.values['title']}: sheet {sheet.index + 1} of {len(nesting.sheets)}",
+                metadata=job.metadata(key),
+                cut_stroke_mm=job.params["cut_stroke_mm"],
+                engrave_stroke_mm=job.params["engrave_stroke_mm"],
+            )
+            write_text(folder / f"{stem}.svg", svg)
+            wanted.add(f"{stem}.svg")
+        if "dxf" in formats:
+            write_bytes(
+                folder / f"{stem}.dxf",
+                sheet_dxf(pieces, nesting, sheet.index, engravings=engravings, slits=slits),
+            )
+            wanted.add(f"{stem}.dxf")
+    for stale in folder.glob("sheet-*"):
+        if stale.name not in wanted:
+            stale.unlink()

@@ -38,6 +38,7 @@ class Job:
     inputs: dict[str, str]  # upstream stage -> its folder (absolute)
     out: str  # this task's folder (absolute)
     config_key: str  # hash of this stage's and its upstream stages' configuration
+    format: str | None = None  # the file format the recipe asks of a writer
 
     @property
     def out_dir(self) -> Path:

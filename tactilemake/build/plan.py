@@ -86,6 +86,7 @@ def plan_spec(spec: SpecFile, recipes: RecipeSet) -> list[PlannedTask]:
                 inputs={t.job.stage: t.job.out for t in upstream},
                 out=str(folder),
                 config_key=key,
+                format=step.format,
             )
             upstream_files = [f for t in upstream for f in t.targets if not f.endswith("/")]
             task = PlannedTask(

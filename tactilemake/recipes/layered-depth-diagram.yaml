@@ -1,5 +1,6 @@
 # Layered depth diagram (Reichinger et al. 2011, section 4): areas cut from sheets of
-# constant thickness and glued on top of each other, one layer per height step.
+# constant thickness on a laser and glued on top of each other, one layer per height step;
+# bend areas bend a sheet over support pieces.
 name: layered-depth-diagram
 description: Laser-cut layers glued into a tactile depth diagram
 source: edges
@@ -11,12 +12,26 @@ stages:
   - stage: relief
   - stage: layers
     params:
-      simplify_mm: 0.05        # cut path tolerance, well under a laser's 0.1-0.2 mm kerf
-      label_mm: 4.0            # height of engraved layer/piece numbers
+      simplify_mm: 0.05        # cut paths stay within this of the smoothed outline
+      label_mm: 4.0            # height of engraved piece numbers (smaller in narrow pieces)
+  - stage: nest
+    params:
+      sheet_width_mm: 600      # the laser's sheet of material
+      sheet_height_mm: 400
+      kerf_mm: 0.2             # width the beam burns away
+      spacing_mm: 2.0          # material left between two pieces, on top of the kerf
+      margin_mm: 5.0           # free border around each sheet
+      rotate: true             # turn pieces by quarter turns where that saves sheets
+      resolution_mm: 1.0       # grid of the nesting search (the result is checked exactly)
+  - stage: sheets
+    format: svg+dxf
+    params:
+      cut_stroke_mm: 0.01      # hairline: lasers read it as a vector cut
+      engrave_stroke_mm: 0.2
   - stage: layer-svgs
     format: svg
     params:
-      cut_stroke_mm: 0.01      # hairline: lasers read it as a vector cut
+      cut_stroke_mm: 0.01
       engrave_stroke_mm: 0.2
   - stage: guide
     format: pdf
@@ -31,5 +46,3 @@ stages:
     format: json
     params:
       layer_mm: 1.0            # sheet thickness = height of one layer
-      sheet_width_mm: 600
-      sheet_height_mm: 400

@@ -380,7 +380,7 @@ def extract_layers(
                 np.maximum(top, level + 1, out=top, where=present)
             else:
                 np.maximum(top, level + local + 1, out=top, where=present)
-            plab, count_p = _pieces_of(present, local, min_part)
+            plab, _ = _pieces_of(present, local, min_part)
             coarse_local = (
                 local[::step, ::step]
                 if local is not None

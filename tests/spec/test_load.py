@@ -58,14 +58,19 @@ def test_outputs_take_the_recipe_defaults(project):
         "merge_below_mm2": 2.0,
         "simplify_mm": 0.05,
         "label_mm": 4.0,
+        "sheet_width_mm": 600.0,
+        "sheet_height_mm": 400.0,
+        "kerf_mm": 0.2,
+        "spacing_mm": 2.0,
+        "margin_mm": 5.0,
+        "rotate": True,
+        "resolution_mm": 1.0,
         "cut_stroke_mm": 0.01,
         "engrave_stroke_mm": 0.2,
         "page_width_mm": 297.0,
         "page_height_mm": 210.0,
         "preview_px": 2000,
         "layer_mm": 1.0,
-        "sheet_width_mm": 600.0,
-        "sheet_height_mm": 400.0,
     }
 
 
