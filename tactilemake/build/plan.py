@@ -20,6 +20,7 @@ from tactilemake.build.stamp import code_digest
 from tactilemake.errors import InputError, SpecError, TactileError
 from tactilemake.recipes import RecipeSet
 from tactilemake.spec.model import SpecFile
+from tactilemake.spec.yamlfile import nearest_line
 
 
 @dataclass(frozen=True)
@@ -110,7 +111,9 @@ def run_job(job: Job) -> Any:
     try:
         getattr(importlib.import_module(module), func)(job)
     except InputError as exc:
-        return TaskFailed(str(SpecError(job.spec_file, [(job_line(job, exc.field), exc.field, exc.message)])))
+        return TaskFailed(
+            str(SpecError(job.spec_file, [(nearest_line(job.lines, exc.field), exc.field, exc.message)]))
+        )
     except TactileError as exc:
         return TaskFailed(f"{job.task}: {exc}")
     # doit only checks that a folder target exists; record the files written into it, so
@@ -128,15 +131,6 @@ def run_job(job: Job) -> Any:
 def _written_exist(task: Any, values: dict[str, Any], out: str) -> bool:
     """doit uptodate check: every file the task last wrote into its folder targets is there."""
     return all(os.path.isfile(os.path.join(out, f)) for f in values.get("written", ()))
-
-
-def job_line(job: Job, field: str) -> int | None:
-    while field:
-        if field in job.lines:
-            return job.lines[field]
-        cut = max(field.rfind("."), field.rfind("["))
-        field = field[:cut] if cut > 0 else ""
-    return None
 
 
 def to_doit(task: PlannedTask) -> dict[str, Any]:

@@ -20,6 +20,7 @@ from pydantic import (
 )
 
 from tactilemake.spec.relations import NAME, Relation
+from tactilemake.spec.yamlfile import nearest_line
 
 
 def _area_name(name: str) -> str:
@@ -152,12 +153,7 @@ class SpecFile:
 
     def line(self, field: str) -> int | None:
         """Line of ``field`` or of the nearest enclosing field."""
-        while field:
-            if field in self.lines:
-                return self.lines[field]
-            cut = max(field.rfind("."), field.rfind("["))
-            field = field[:cut] if cut > 0 else ""
-        return None
+        return nearest_line(self.lines, field)
 
 
 SourceKind = Literal["edges"]

@@ -44,6 +44,16 @@ def format_loc(loc: Loc) -> str:
     return out
 
 
+def nearest_line(lines: dict[str, int], field: str) -> int | None:
+    """Line of ``field`` (``depth[3]``, ``areas.sky``) or of the nearest enclosing field."""
+    while field:
+        if field in lines:
+            return lines[field]
+        cut = max(field.rfind("."), field.rfind("["))
+        field = field[:cut] if cut > 0 else ""
+    return None
+
+
 def _record(node: yaml.Node, loc: Loc, lines: dict[Loc, int]) -> None:
     if isinstance(node, yaml.MappingNode):
         for key, value in node.value:
