@@ -614,7 +614,14 @@ def sheets(job: Job) -> None:
         if "dxf" in formats:
             write_bytes(
                 folder / f"{stem}.dxf",
-                sheet_dxf(pieces, nesting, sheet.index, engravings=engravings, slits=slits),
+                sheet_dxf(
+                    pieces,
+                    nesting,
+                    sheet.index,
+                    engravings=engravings,
+                    slits=slits,
+                    metadata=job.metadata(key),
+                ),
             )
             wanted.add(f"{stem}.dxf")
     for stale in folder.glob("sheet-*"):

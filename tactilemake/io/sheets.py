@@ -157,6 +157,7 @@ def sheet_dxf(
     *,
     engravings: Lines | None = None,
     slits: Lines | None = None,
+    metadata: Mapping[str, str] | None = None,
 ) -> bytes:
     """DXF (R2010, mm) of one nested sheet; the same input always gives the same bytes.
 
@@ -169,6 +170,8 @@ def sheet_dxf(
     ----------
     pieces, nesting, sheet, engravings, slits
         As for :func:`sheet_svg`.
+    metadata : mapping of str to str, optional
+        Written as custom header properties ($CUSTOMPROPERTYTAG / $CUSTOMPROPERTY).
 
     Returns
     -------
@@ -198,6 +201,8 @@ def sheet_dxf(
             doc.units = units.MM
             doc.header["$INSUNITS"] = units.MM
             doc.header["$MEASUREMENT"] = 1  # metric
+            for key, value in (metadata or {}).items():  # e.g. spec name and inputs hash
+                doc.header.custom_vars.append(key, value)
             doc.layers.add(CUT_LAYER, color=CUT_ACI)
             doc.layers.add(ENGRAVE_LAYER, color=ENGRAVE_ACI)
             msp = doc.modelspace()
