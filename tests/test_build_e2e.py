@@ -119,9 +119,10 @@ def test_unnamed_area_stays_on_layer_0_and_specks_merge(cli, tmp_path):
     project = make_project(tmp_path / "p", border=border)
     build(cli, project)
     ((name, at_mm, area_mm2),) = [tuple(u.values()) for u in project.manifest()["unnamed_areas"]]
-    # Label 4 after the three named areas; its first pixel is (row 26, col 41);
-    # its interior 8 x 9 pixels, plus part of its border.
-    assert (name, at_mm) == ("unnamed-4", [20.75, 13.25])
+    # Label 4 after the three named areas. Its interior is rows 26-33, cols 41-49; the first
+    # pixel 4 px (chessboard) from its edge is (row 29, col 44): centre (22.25, 14.75) mm.
+    # Its area is the interior 8 x 9 pixels, plus part of its border.
+    assert (name, at_mm) == ("unnamed-4", [22.25, 14.75])
     assert 8 * 9 * 0.25 < area_mm2 < 10 * 11 * 0.25
     layers = {layer["layer"]: layer["areas"] for layer in project.manifest()["layers"]}
     assert layers == {0: ["bg", "box", "right", "unnamed-4"], 1: ["box", "right"], 2: ["box"]}

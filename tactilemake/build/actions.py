@@ -62,7 +62,7 @@ class AreaTable:
 # -- areas --------------------------------------------------------------------------------------------
 
 
-def areas(job: Job) -> None:
+def areas(job: Job) -> list[str]:
     import numpy as np
 
     from tactilemake.io.edges import read_edges
@@ -113,6 +113,16 @@ def areas(job: Job) -> None:
             "labels": table,
         },
     )
+    if not result.unnamed:
+        return []
+    # Seeds in the drawing's own units, ready to paste into the spec.
+    seeds = [f"[{(c + 0.5) / scale + x0:.0f}, {(r + 0.5) / scale + y0:.0f}]" for _, r, c in result.unnamed]
+    more = f" and {len(seeds) - 5} more" if len(seeds) > 5 else ""
+    return [
+        f"{len(seeds)} unnamed area{'s' * (len(seeds) > 1)} larger than merge_below_mm2 sit on "
+        f"layer 0, with seeds at {', '.join(seeds[:5])}{more}; name them in 'areas' or close their "
+        "borders (manifest.json lists them all)"
+    ]
 
 
 # -- heights ------------------------------------------------------------------------------------------
@@ -145,6 +155,12 @@ def heights(job: Job) -> None:
                     "flat areas and bend areas to areas of the same bend",
                 )
             relations.append(rel)
+    for name, floor in v["floors"].items():
+        if kind[name] and floor:
+            raise InputError(
+                f"areas.{name}.min_layer",
+                f"{name!r} is a bend area, which takes its height from its neighbours; remove min_layer",
+            )
     floors = {n: f for n, f in v["floors"].items() if not kind[n]}
     solved = solve_heights(list(v["floors"]), relations, floors=floors)
     write_json(job.out_dir / "heights.json", {"key": job.key([table.key]), "heights": solved})

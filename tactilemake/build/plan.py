@@ -109,7 +109,7 @@ def run_job(job: Job) -> Any:
 
     module, func = STAGES[job.stage].action.split(":")
     try:
-        getattr(importlib.import_module(module), func)(job)
+        warnings = getattr(importlib.import_module(module), func)(job) or []
     except InputError as exc:
         return TaskFailed(
             str(SpecError(job.spec_file, [(nearest_line(job.lines, exc.field), exc.field, exc.message)]))
@@ -125,7 +125,12 @@ def run_job(job: Job) -> Any:
         for f in glob.glob(os.path.join(job.out, t, "**", "*"), recursive=True)
         if os.path.isfile(f)
     )
-    return {"written": written} if written else None
+    values: dict[str, Any] = {}
+    if written:
+        values["written"] = written
+    if warnings:
+        values["warnings"] = [f"{job.spec_file}: {w}" for w in warnings]
+    return values or None
 
 
 def _written_exist(task: Any, values: dict[str, Any], out: str) -> bool:

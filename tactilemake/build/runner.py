@@ -81,6 +81,8 @@ class Reporter:
 
     def add_success(self, task):
         self._done(task.name, "run")
+        for warning in (task.values or {}).get("warnings", ()):
+            self._print(f"warning: {warning}")
 
     def add_failure(self, task, fail):
         from doit.exceptions import TaskFailed

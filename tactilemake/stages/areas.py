@@ -27,7 +27,7 @@ class Areas:
 
     labels: np.ndarray  # (H, W) int32: 1..n_named for named areas, then unnamed ones
     names: tuple[str, ...]  # names[k - 1] is label k for named areas
-    unnamed: tuple[tuple[int, int, int], ...]  # (label, row, col) of a pixel in each unnamed area
+    unnamed: tuple[tuple[int, int, int], ...]  # (label, row, col) of an inner pixel of each unnamed area
     bend: np.ndarray  # (n_labels + 1,) bool: the label is a bend area
     cut: np.ndarray  # (H, W) bool: black border pixels, across which nothing is continuous
     group: np.ndarray  # (n_labels + 1,) int32: bend group of a bend area (1..), 0 for flat areas
@@ -61,10 +61,14 @@ def seed_problem(state: np.ndarray, comp: np.ndarray, r: int, c: int, owner: Map
     return None
 
 
-def _first_pixel(comp: np.ndarray, k: int, sl: tuple[slice, slice]) -> tuple[int, int]:
-    sub = comp[sl] == k
-    r, c = np.unravel_index(int(np.argmax(sub)), sub.shape)
-    return int(r + sl[0].start), int(c + sl[1].start)
+def _inner_pixel(comp: np.ndarray, k: int, sl: tuple[slice, slice]) -> tuple[int, int]:
+    """The pixel of component ``k`` farthest from its edge: a good seed to name it by."""
+    from scipy import ndimage
+
+    sub = np.pad(comp[sl] == k, 1)
+    dist = ndimage.distance_transform_cdt(sub)
+    r, c = np.unravel_index(int(np.argmax(dist)), dist.shape)
+    return int(r - 1 + sl[0].start), int(c - 1 + sl[1].start)
 
 
 def label_areas(
@@ -145,7 +149,7 @@ def label_areas(
     if unnamed_ids:
         where = ndimage.find_objects(comp)
         for k in unnamed_ids:
-            unnamed.append((int(remap[k]), *_first_pixel(comp, k, where[k - 1])))
+            unnamed.append((int(remap[k]), *_inner_pixel(comp, k, where[k - 1])))
 
     # Bend borders go to the nearest bend area (a bend border inside no bend is a plain border),
     # then every other gap to the nearest area of any kind.

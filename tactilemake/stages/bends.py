@@ -129,7 +129,8 @@ def interpolate_bends(
         if setting.planar:
             surface = _plane(ext, ground, rows, cols, title, field)
         else:
-            surface = _blend(region, ext, ground, setting.t, rows, cols)
+            # Distances run along the sheet, never across a black border inside the bend.
+            surface = _blend(region & open_, ext, ground, setting.t, rows, cols)
         relief[rs, cs][rows, cols] = (surface + offset[rows, cols]).astype(np.float32)
     return relief
 
@@ -156,8 +157,9 @@ def _plane(ext, ground, rows, cols, title: str, field: str) -> np.ndarray:
     return coef[0] * cols + coef[1] * rows + coef[2]
 
 
-def _blend(region, ext, ground, t: float, rows, cols) -> np.ndarray:
-    """Inverse-distance blend of height groups, distances measured inside the bend."""
+def _blend(walk, ext, ground, t: float, rows, cols) -> np.ndarray:
+    """Inverse-distance blend of height groups, distances measured on ``walk`` (the open bend)."""
+    from scipy import ndimage
     from skimage.graph import MCP_Geometric
 
     levels = np.unique(ground)
@@ -169,7 +171,7 @@ def _blend(region, ext, ground, t: float, rows, cols) -> np.ndarray:
     for level in levels:
         pick = ground == level
         starts = np.column_stack([er[pick], ec[pick]])
-        passable = region.copy()
+        passable = walk.copy()
         passable[er[pick], ec[pick]] = True
         costs = np.where(passable, 1.0, np.inf)
         dist, _ = MCP_Geometric(costs, fully_connected=True).find_costs(starts)
@@ -177,8 +179,16 @@ def _blend(region, ext, ground, t: float, rows, cols) -> np.ndarray:
         w = np.where(np.isfinite(f) & (f > 0), np.power(np.maximum(f, 1e-9), -t), 0.0)
         num += level * w
         den += w
-    if not (den > 0).all():
-        # Pixels no height group reaches (a bend split by a black border): nearest group decides.
-        lost = den == 0
-        num[lost], den[lost] = levels[0], 1.0
-    return num / den
+    lost = den == 0
+    if not lost.any():
+        return num / den
+    # Pixels no height group reaches (black border pixels in the bend, or a part the border
+    # cuts off): the nearest pixel that is reached decides.
+    if lost.all():
+        return np.full(len(rows), levels[0])
+    value = np.zeros(walk.shape)
+    value[rows[~lost], cols[~lost]] = num[~lost] / den[~lost]
+    unreached = np.ones(walk.shape, dtype=bool)
+    unreached[rows[~lost], cols[~lost]] = False
+    idx = ndimage.distance_transform_edt(unreached, return_distances=False, return_indices=True)
+    return value[idx[0], idx[1]][rows, cols]

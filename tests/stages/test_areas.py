@@ -77,22 +77,23 @@ def test_frame_pixels_join_the_area_they_touch():
 def test_unnamed_components_become_areas_in_scan_order():
     result = label_areas(THREE_ROOMS, {"a": (1, 1)})
     assert result.names == ("a",)
-    # (label, row, col) of the first pixel of each unnamed area.
-    assert result.unnamed == ((2, 0, 5), (3, 0, 9))
+    # (label, row, col) of the pixel farthest inside each unnamed area (first in scan order
+    # on ties): U1 is 2 px wide, so its first pixel; U2 is 3 px wide, so its middle column.
+    assert result.unnamed == ((2, 0, 5), (3, 1, 10))
     np.testing.assert_array_equal(result.labels, np.repeat([[1] * 4 + [2] * 4 + [3] * 4], 4, axis=0))
 
 
 def test_unnamed_component_below_merge_size_joins_its_nearest_neighbour():
     result = label_areas(THREE_ROOMS, {"a": (1, 1)}, merge_below_px=9)
     # U1 (8 px) is gone: cols 3-5 are nearer A, cols 6-8 nearer U2 (now label 2).
-    assert result.unnamed == ((2, 0, 9),)
+    assert result.unnamed == ((2, 1, 10),)
     np.testing.assert_array_equal(result.labels, np.repeat([[1] * 6 + [2] * 6], 4, axis=0))
 
 
 def test_merge_size_is_exclusive():
     """A component of exactly merge_below_px pixels stays an area."""
     result = label_areas(THREE_ROOMS, {"a": (1, 1)}, merge_below_px=8)
-    assert result.unnamed == ((2, 0, 5), (3, 0, 9))
+    assert result.unnamed == ((2, 0, 5), (3, 1, 10))
 
 
 def test_named_areas_are_never_merged_however_small():
