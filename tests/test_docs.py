@@ -1,0 +1,26 @@
+"""The documentation's examples stay true: the spec example in docs/spec.md loads."""
+
+from __future__ import annotations
+
+import re
+import shutil
+from pathlib import Path
+
+from tactilemake.recipes import load_recipes
+from tactilemake.spec.inputs import check_inputs
+from tactilemake.spec.load import load_spec
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_the_complete_example_in_spec_md_is_valid(tmp_path):
+    text = (ROOT / "docs" / "spec.md").read_text(encoding="utf-8")
+    example = re.search(r"## A complete example\n\n```yaml\n(.*?)```", text, re.S).group(1)
+    shutil.copytree(ROOT / "specs" / "madonna", tmp_path / "specs" / "madonna")
+    path = tmp_path / "specs" / "example.yaml"
+    path.write_text(example, encoding="utf-8")
+    spec = load_spec(path, tmp_path, load_recipes(tmp_path))
+    check_inputs(spec)  # every seed names an area of its own in the shipped drawing
+    assert spec.name == "madonna"
+    assert spec.model.outputs[0].params()["layer_mm"] == 1.5
+    assert spec.model.areas["stream"].bend.planar is True
