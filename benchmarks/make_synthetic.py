@@ -1,6 +1,7 @@
 """Write a synthetic tactilemake project: a large edge drawing and a spec with a deep relation DAG.
 
-    python benchmarks/make_synthetic.py DIR [--seed 7] [--width 3000] [--height 4000]
+    python benchmarks/make_synthetic.py DIR [--seed 7] [--width 3000] [--height 4000] [--bends 20]
+                                            [--bend-spread 1]
 
 writes ``DIR/specs/synthetic.yaml`` and ``DIR/specs/synthetic/edges.png``.
 
@@ -19,6 +20,16 @@ so they form a DAG (push-ups where the later area is higher, pull-ups where it i
 few ``=`` twins). Areas that no relation places get ``min_layer``; the solved heights then equal
 the assigned ones exactly.
 
+With ``--bends N`` (default 20; 0 gives the black-and-white flat-only project), N whole Voronoi
+cells become bend areas: their interior is painted cyan and the border pixels they share with
+2 (sometimes 3) neighbour cells red, so each bends between those seam neighbours, which are
+flat areas on different layers at most ``--bend-spread`` layers apart. Junctions with a third
+area stay black (cut). Relations that involve a bend cell are dropped (tactilemake rejects
+them) and areas left unplaced get ``min_layer``. Half the bends get ``bend: {t: 2}``; the one
+whose surroundings fit a plane best (within 0.4 layers, tactilemake allows 0.5) is
+``planar: true``. The bends use a random generator of their own, so the drawing and relations
+are otherwise those of the flat-only project.
+
 Everything is deterministic for a given seed and size. Needs numpy, scipy and pillow.
 """
 
@@ -28,13 +39,20 @@ import argparse
 import json
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 FOUR = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], dtype=bool)
 SPEC_NAME = "synthetic"
+#: Cells made bend areas unless told otherwise (``--bends 0``: the flat-only project).
+DEFAULT_BENDS = 20
+#: Largest height difference (layers) between the seam neighbours of one bend. tactilemake
+#: (5ae753c) cannot yet stack a bend that rises 2 or more layers next to an area of a height
+#: in between ("pieces rest on each other in a cycle"); ``--bend-spread 3`` shows it.
+DEFAULT_BEND_SPREAD = 1
+CYAN, RED = (0, 255, 255), (255, 0, 0)
 
 
 @dataclass(frozen=True)
@@ -53,6 +71,8 @@ class Synthetic:
     nested_blobs: int
     cells: int
     seconds: float
+    #: Per bend area: name, setting, pixels, seam neighbours and their layers, plane misfit.
+    bends: list[dict] = field(default_factory=list)
 
 
 # -- random fields -----------------------------------------------------------------------------------
@@ -271,8 +291,12 @@ def _relations(
     names: dict[int, str],
     comp_layer: dict[int, int],
     pairs: set[tuple[int, int]],
-) -> tuple[list[str], dict[str, int]]:
-    """Depth entries between neighbours, oriented along a random order (so a DAG), and floors."""
+) -> list[tuple[str, int, int, bool]]:
+    """Depth entries between neighbours, oriented along a random order (so a DAG).
+
+    Returns ``(text, late, early, twin)`` per entry, in spec order: ``late`` is placed
+    relative to ``early`` (for a twin ``late = early``, ``late`` is the twin).
+    """
     ids = sorted(names)
     neighbours: dict[int, set[int]] = {k: set() for k in ids}
     for a, b in pairs:
@@ -289,8 +313,7 @@ def _relations(
             twins[k] = same[0]
     # Mostly bottom-up order (push-ups), with enough noise that ~1 in 6 relations is a pull-up.
     rank = {k: comp_layer[k] + rng.uniform(-1.2, 1.2) for k in ids}
-    entries: list[str] = []
-    placed: set[int] = set()
+    entries: list[tuple[str, int, int, bool]] = []
     for a, b in sorted(pairs):
         if a not in names or b not in names or a in twins or b in twins:
             continue
@@ -300,16 +323,175 @@ def _relations(
         diff = comp_layer[late] - comp_layer[early]
         d = "" if abs(diff) == 1 else str(abs(diff))
         op = ">" if diff > 0 else "<"
-        entries.append(f"{names[late]} {op}{d} {names[early]}")
-        placed.add(late)
+        entries.append((f"{names[late]} {op}{d} {names[early]}", late, early, False))
     for k, other in sorted(twins.items()):
-        entries.append(f"{names[k]} = {names[other]}")
+        entries.append((f"{names[k]} = {names[other]}", k, other, True))
     order = rng.permutation(len(entries))
-    floors = {names[k]: comp_layer[k] for k in ids if k not in placed and k not in twins and comp_layer[k]}
-    return [entries[i] for i in order], floors
+    return [entries[i] for i in order]
 
 
-def _spec_text(title: str, seeds: dict[str, tuple[int, int]], floors: dict[str, int], depth: list[str]):
+def _floors(
+    names: dict[int, str], comp_layer: dict[int, int], entries: list[tuple[str, int, int, bool]], skip
+) -> dict[str, int]:
+    """``min_layer`` of the areas no entry places (and that are not in ``skip``, the bends)."""
+    placed = {late for _, late, _, twin in entries if not twin}
+    twins = {late for _, late, _, twin in entries if twin}
+    return {
+        names[k]: comp_layer[k]
+        for k in sorted(names)
+        if k not in placed and k not in twins and k not in skip and comp_layer[k]
+    }
+
+
+# -- bends ------------------------------------------------------------------------------------------
+
+#: Least seam (red pixels) between a bend cell and a seam neighbour, and least contact (pixels
+#: of the neighbour next to the seam). tactilemake ignores contacts under 2 mm (10 px at 0.2 mm).
+MIN_SEAM_PX = 40
+MIN_CONTACT_PX = 30
+#: Bend cells are cells of this many pixels (big enough to bend visibly, small enough to be a part).
+BEND_CELL_PX = (8_000, 150_000)
+#: Most relations a bend cell may take part in (they are dropped): 20 bends keep >= 500 of 569.
+BEND_MAX_RELATIONS = 3
+#: Largest deviation (layers) of a planar bend's surroundings from their plane; tactilemake allows 0.5.
+PLANE_FIT = 0.4
+SQUARE5 = np.ones((5, 5), dtype=bool)
+
+
+@dataclass(frozen=True)
+class BendCell:
+    comp: int
+    seams: tuple[int, ...]  # seam neighbours (components), the longest seam first
+    box: tuple[slice, slice]
+    cyan: np.ndarray  # (h, w) bool in box: the cell's interior
+    red: np.ndarray  # (h, w) bool in box: its seams
+    misfit: float  # largest deviation of its surroundings from their best plane (inf: no plane)
+
+
+def _plane_misfit(ext_rows: np.ndarray, ext_cols: np.ndarray, ground: np.ndarray) -> float:
+    """As tactilemake's planar bend check: max |plane - height| of the surrounding pixels."""
+    design = np.column_stack([ext_cols, ext_rows, np.ones_like(ext_cols)]).astype(np.float64)
+    coef, _, rank, _ = np.linalg.lstsq(design, ground.astype(np.float64), rcond=None)
+    return float(np.abs(design @ coef - ground).max()) if rank == 3 else math.inf
+
+
+def _bend_cell(rng, k, box, comp, border, comp_layer, neighbours, spread: int) -> BendCell | None:
+    """Cell ``k`` as a bend with seams to 2 (or 3) of ``neighbours``, or None.
+
+    The first seam is the longest; the second the longest to a neighbour on another layer,
+    at most ``spread`` layers away; half the time a third, keeping within ``spread``.
+    """
+    from scipy import ndimage
+
+    sub, edge = comp[box], border[box]
+    cyan = sub == k
+    near = ndimage.binary_dilation(cyan, SQUARE5)
+    seams: list[tuple[int, int, np.ndarray]] = []  # (-length, neighbour, seam pixels)
+    for n in sorted(neighbours):
+        mine = sub == n
+        others = (sub > 0) & ~cyan & ~mine
+        # Border pixels between the two cells only: junctions with a third area stay black.
+        seam = (
+            edge & near & ndimage.binary_dilation(mine, SQUARE5) & ~ndimage.binary_dilation(others, SQUARE5)
+        )
+        contact = int((mine & ndimage.binary_dilation(seam, FOUR)).sum())
+        if int(seam.sum()) >= MIN_SEAM_PX and contact >= MIN_CONTACT_PX:
+            seams.append((-int(seam.sum()), n, seam))
+    seams.sort(key=lambda x: x[:2])
+    if not seams:
+        return None
+
+    def fits(levels: list[int], new: int) -> bool:
+        return max(*levels, new) - min(*levels, new) <= spread
+
+    chosen = [seams[0]]
+    first = comp_layer[seams[0][1]]
+    second = next((x for x in seams if comp_layer[x[1]] != first and fits([first], comp_layer[x[1]])), None)
+    if second is None:
+        return None
+    chosen.append(second)
+    if rng.uniform() < 0.5:
+        levels = [first, comp_layer[second[1]]]
+        third = next((x for x in seams if x not in chosen and fits(levels, comp_layer[x[1]])), None)
+        if third is not None:
+            chosen.append(third)
+    red = np.zeros_like(cyan)
+    for x in chosen:
+        red |= x[2]
+    # The plane through the pixels the seams join (tactilemake's 'surroundings' of the bend).
+    ext = np.zeros(cyan.shape, dtype=np.int64)
+    grown = ndimage.binary_dilation(red, FOUR)
+    for x in chosen:
+        ext[(sub == x[1]) & grown] = comp_layer[x[1]] + 1
+    er, ec = np.nonzero(ext)
+    misfit = _plane_misfit(er + box[0].start, ec + box[1].start, ext[er, ec] - 1)
+    return BendCell(k, tuple(x[1] for x in chosen), box, cyan, red, misfit)
+
+
+def _choose_bends(
+    rng: np.random.Generator,
+    count: int,
+    comp: np.ndarray,
+    border: np.ndarray,
+    cells: list[int],
+    comp_layer: dict[int, int],
+    pairs: set[tuple[int, int]],
+    relation_count: dict[int, int],
+    spread: int,
+) -> list[BendCell]:
+    """``count`` cells, in a random order, that bend between 2-3 neighbours at different heights.
+
+    ``cells`` are the named components that are whole Voronoi cells. A bend cell is of
+    BEND_CELL_PX pixels, takes part in at most BEND_MAX_RELATIONS relations, has no holes
+    and touches no other bend cell, and its seam neighbours are named flat areas that are
+    no other bend's seam neighbours: so every bend group is one bend and 2-3 flat areas.
+    """
+    from scipy import ndimage
+
+    neighbours: dict[int, set[int]] = {}
+    for a, b in pairs:
+        if a in comp_layer and b in comp_layer:
+            neighbours.setdefault(a, set()).add(b)
+            neighbours.setdefault(b, set()).add(a)
+    sizes = np.bincount(comp.ravel())
+    boxes = ndimage.find_objects(comp)
+    chosen: list[BendCell] = []
+    bend_ids: set[int] = set()
+    seam_ids: set[int] = set()
+    for k in rng.permutation(sorted(cells)).tolist():
+        if len(chosen) == count:
+            break
+        if (
+            not BEND_CELL_PX[0] <= sizes[k] <= BEND_CELL_PX[1]
+            or relation_count.get(k, 0) > BEND_MAX_RELATIONS
+        ):
+            continue
+        if k in seam_ids or neighbours.get(k, set()) & bend_ids:
+            continue
+        sl = boxes[k - 1]
+        box = tuple(
+            slice(max(0, s.start - 6), min(n, s.stop + 6)) for s, n in zip(sl, comp.shape, strict=True)
+        )
+        inside = comp[box] == k
+        if not np.array_equal(ndimage.binary_fill_holes(inside), inside):
+            continue  # holds a blob: keep bends simple
+        free = neighbours.get(k, set()) - seam_ids
+        bend = _bend_cell(rng, k, box, comp, border, comp_layer, free, spread)
+        if bend is None:
+            continue
+        chosen.append(bend)
+        bend_ids.add(k)
+        seam_ids.update(bend.seams)
+    return chosen
+
+
+def _spec_text(
+    title: str,
+    seeds: dict[str, tuple[int, int]],
+    floors: dict[str, int],
+    depth: list[str],
+    bends: dict[str, str] | None = None,
+):
     lines = [
         f"# Generated by benchmarks/make_synthetic.py ({title}). Do not edit.",
         f"name: {SPEC_NAME}",
@@ -319,9 +501,12 @@ def _spec_text(title: str, seeds: dict[str, tuple[int, int]], floors: dict[str, 
         "pixel_mm: 0.2",
         "areas:",
     ]
+    bends = bends or {}
     for name, (r, c) in seeds.items():
         if name in floors:
             lines.append(f"  {name}: {{seed: [{c}, {r}], min_layer: {floors[name]}}}")
+        elif bends.get(name):
+            lines.append(f"  {name}: {{seed: [{c}, {r}], bend: {bends[name]}}}")
         else:
             lines.append(f"  {name}: [{c}, {r}]")
     lines.append("depth:")
@@ -339,8 +524,14 @@ def write_project(
     n_sites: int = 240,
     n_blobs: int = 110,
     min_area_px: int = 80,
+    bends: int = DEFAULT_BENDS,
+    bend_spread: int = DEFAULT_BEND_SPREAD,
 ) -> Synthetic:
-    """Generate the drawing and spec into ``folder`` (a tactilemake project directory)."""
+    """Generate the drawing and spec into ``folder`` (a tactilemake project directory).
+
+    ``bends`` cells become bend areas (see the module docstring); with 0 the drawing is
+    black and white, byte for byte the flat-only project of earlier versions.
+    """
     from PIL import Image
 
     t0 = time.perf_counter()
@@ -365,15 +556,63 @@ def write_project(
         names[k] = kind if per_region[rid] == 1 else f"{kind}_{per_region[rid]}"
         comp_layer[k] = region_layer[rid]
     pairs = _adjacent_pairs(comp)
-    depth, floors = _relations(rng, names, comp_layer, pairs)
+    entries = _relations(rng, names, comp_layer, pairs)
+
+    chosen: list[BendCell] = []
+    if bends:
+        # A generator of its own, so the drawing and relations above stay those of the flat project.
+        bend_rng = np.random.default_rng([seed, 1])
+        relation_count: dict[int, int] = {}
+        for _, late, early, _ in entries:
+            for k in (late, early):
+                relation_count[k] = relation_count.get(k, 0) + 1
+        # Whole Voronoi cells: named after their cell, the only named part of it.
+        cells = [
+            k for k, name in names.items() if name.startswith("cell") and per_region[int(name[4:7])] == 1
+        ]
+        chosen = _choose_bends(
+            bend_rng, bends, comp, border, cells, comp_layer, pairs, relation_count, bend_spread
+        )
+        if len(chosen) < bends:
+            raise ValueError(f"only {len(chosen)} cells can be bends, {bends} asked for")
+    bend_ids = {b.comp for b in chosen}
+    # Relations may not involve bend areas (they take their height from their neighbours).
+    entries = [e for e in entries if e[1] not in bend_ids and e[2] not in bend_ids]
+    floors = _floors(names, comp_layer, entries, bend_ids)
+    depth = [text for text, *_ in entries]
+    # Half the bends blend with C1 seams (t: 2), half linearly (the default); the one whose
+    # surroundings fit a plane best is planar, if they fit one well within tactilemake's limit.
+    settings = {names[b.comp]: "{t: 2}" if i % 2 == 0 else "" for i, b in enumerate(chosen)}
+    planar = min(chosen, key=lambda b: (b.misfit, b.comp), default=None)
+    if planar is not None and planar.misfit <= PLANE_FIT:
+        settings[names[planar.comp]] = "{planar: true}"
+    else:
+        planar = None
 
     specs = folder / "specs"
     (specs / SPEC_NAME).mkdir(parents=True, exist_ok=True)
     edges = specs / SPEC_NAME / "edges.png"
-    Image.fromarray(np.where(border, 0, 255).astype(np.uint8)).save(edges, optimize=False, compress_level=6)
+    grey = np.where(border, 0, 255).astype(np.uint8)
+    if chosen:
+        from scipy import ndimage
+
+        rgb = np.repeat(grey[:, :, None], 3, axis=2)
+        bent = np.zeros(grey.shape, dtype=bool)
+        for b in chosen:
+            view = rgb[b.box]
+            view[b.cyan] = CYAN
+            view[b.red] = RED
+            bent[b.box] |= b.cyan | b.red
+        # Every bend a group of its own: its cyan and red pixels touch no other bend's.
+        groups = ndimage.label(bent, structure=FOUR)[1]
+        assert groups == len(chosen), f"{len(chosen)} bends make {groups} bend groups"
+        Image.fromarray(rgb).save(edges, optimize=False, compress_level=6)
+    else:
+        Image.fromarray(grey).save(edges, optimize=False, compress_level=6)
     seeds = {names[k]: seeds_px[k] for k in keep}
     spec = specs / f"{SPEC_NAME}.yaml"
-    spec.write_text(_spec_text(f"seed {seed}, {cols} x {rows}", seeds, floors, depth))
+    spec.write_text(_spec_text(f"seed {seed}, {cols} x {rows}", seeds, floors, depth, settings))
+    flat_layers = [v for k, v in comp_layer.items() if k not in bend_ids]
     return Synthetic(
         spec=spec,
         edges=edges,
@@ -382,11 +621,21 @@ def write_project(
         areas=len(seeds),
         unnamed_px=unnamed_px,
         relations=len(depth),
-        layers=max(comp_layer.values()) + 1,
+        layers=max(flat_layers) + 1,
         blobs=len(blobs),
         nested_blobs=sum(1 for b in blobs if b.depth > 0),
         cells=n_cells,
         seconds=time.perf_counter() - t0,
+        bends=[
+            {
+                "name": names[b.comp],
+                "setting": settings[names[b.comp]] or "default",
+                "px": int(b.cyan.sum()),
+                "seams": {names[n]: comp_layer[n] for n in b.seams},
+                "plane_misfit": round(b.misfit, 3),
+            }
+            for b in chosen
+        ],
     )
 
 
@@ -396,8 +645,27 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seed", type=int, default=7)
     p.add_argument("--width", type=int, default=3000, help="columns (default 3000)")
     p.add_argument("--height", type=int, default=4000, help="rows (default 4000)")
+    p.add_argument(
+        "--bends",
+        type=int,
+        default=DEFAULT_BENDS,
+        help=f"cells made bend areas (default {DEFAULT_BENDS}; 0: the flat-only project)",
+    )
+    p.add_argument(
+        "--bend-spread",
+        type=int,
+        default=DEFAULT_BEND_SPREAD,
+        help=f"most layers between the seam neighbours of a bend (default {DEFAULT_BEND_SPREAD})",
+    )
     args = p.parse_args(argv)
-    made = write_project(args.folder, seed=args.seed, width=args.width, height=args.height)
+    made = write_project(
+        args.folder,
+        seed=args.seed,
+        width=args.width,
+        height=args.height,
+        bends=args.bends,
+        bend_spread=args.bend_spread,
+    )
     info = {k: (str(v) if isinstance(v, Path) else v) for k, v in made.__dict__.items()}
     print(json.dumps(info, indent=1))
     return 0

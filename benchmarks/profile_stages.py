@@ -1,6 +1,7 @@
 """Profile each stage of a tactilemake build of the synthetic project with cProfile.
 
-    python benchmarks/profile_stages.py [--project DIR] [--wall] [--top 25] [--prof-dir DIR] [--source DIR]
+    python benchmarks/profile_stages.py [--project DIR] [--bends 20] [--wall] [--top 25] [--prof-dir DIR]
+                                        [--source DIR]
 
 Plans the synthetic spec with tactilemake's own planner and calls every task's action directly
 (``tactilemake.build.plan.run_job``), in order, without doit, each under its own cProfile. So
@@ -12,7 +13,8 @@ Prints, per task, the wall seconds and the functions with the most cumulative an
 ``--wall`` skips cProfile (which inflates Python-heavy code) and instead times the heavy imports
 and the functions in ``WALL_FUNCTIONS`` with wall-clock timers. ``--source DIR`` profiles the
 package in ``DIR/tactilemake`` instead of the installed one. Without ``--project`` the project
-is generated into a temporary folder first.
+is generated into a temporary folder first, with ``--bends`` bend areas (default 20, as
+``run.py``; 0 for the flat-only project).
 """
 
 from __future__ import annotations
@@ -30,7 +32,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
-from make_synthetic import SPEC_NAME, write_project  # noqa: E402
+from make_synthetic import DEFAULT_BEND_SPREAD, DEFAULT_BENDS, SPEC_NAME, write_project  # noqa: E402
 
 #: Functions timed by ``--wall`` (inclusive wall seconds and calls; nested ones overlap).
 WALL_FUNCTIONS = (
@@ -38,8 +40,11 @@ WALL_FUNCTIONS = (
     "tactilemake.stages.areas:label_areas",
     "tactilemake.stages.areas:fill_borders",
     "tactilemake.stages.bends:interpolate_bends",
+    "tactilemake.stages.bends:_blend",
+    "tactilemake.stages.bends:_plane",
     "tactilemake.stages.layers:extract_layers",
     "tactilemake.stages.layers:plan_sheets",
+    "tactilemake.stages.layers:_neighbours",
     "tactilemake.stages.layers:layer_maps",
     "tactilemake.stages.layers:_pieces_of",
     "tactilemake.stages.layers:_cut",
@@ -49,6 +54,20 @@ WALL_FUNCTIONS = (
     "tactilemake.stages.layers:_rings",
     "tactilemake.stages.layers:_label_spot",
     "tactilemake.stages.outlines:_smooth",
+    "tactilemake.stages.nesting:nest_pieces",
+    "tactilemake.stages.nesting:_geometry",
+    "tactilemake.stages.nesting:_shapes",
+    "tactilemake.stages.nesting:_raster",
+    "tactilemake.stages.nesting:_best_spot",
+    "tactilemake.stages.nesting:_fit",
+    "tactilemake.stages.nesting:_fit_direct",
+    "tactilemake.stages.nesting:_spectrum",
+    "tactilemake.stages.nesting:_hits",
+    "tactilemake.stages.nesting:_room",
+    "tactilemake.stages.nesting:_check",
+    "tactilemake.io.sheets:sheet_svg",
+    "tactilemake.io.sheets:sheet_dxf",
+    "tactilemake.stages.assembly:plan_assembly",
     "tactilemake.io.guide:_place_labels",
     "tactilemake.io.guide:guide_page_svg",
     "tactilemake.io.guide:guide_pdf",
@@ -61,6 +80,7 @@ WALL_FUNCTIONS = (
     "scipy.ndimage:label",
     "scipy.ndimage:find_objects",
     "scipy.ndimage:distance_transform_edt",
+    "scipy.ndimage:distance_transform_cdt",
     "scipy.ndimage:gaussian_filter1d",
     "numpy:unique",
     "numpy:nan_to_num",
@@ -72,6 +92,8 @@ HEAVY_IMPORTS = {
     "PIL.Image": (),
     "scipy.ndimage": ("label",),
     "skimage.measure": ("find_contours", "approximate_polygon"),
+    "skimage.graph": ("MCP_Geometric",),
+    "shapely": (),
 }
 
 
@@ -127,6 +149,13 @@ def main(argv: list[str] | None = None) -> int:
         help="no cProfile: time the heavy imports, then WALL_FUNCTIONS with plain wall-clock timers",
     )
     p.add_argument("--source", type=Path, help="import tactilemake from DIR/tactilemake")
+    p.add_argument(
+        "--bends",
+        type=int,
+        default=DEFAULT_BENDS,
+        help=f"bend areas when generating (default {DEFAULT_BENDS})",
+    )
+    p.add_argument("--bend-spread", type=int, default=DEFAULT_BEND_SPREAD, help="as make_synthetic.py")
     args = p.parse_args(argv)
     if args.source:
         sys.path.insert(0, str(args.source.resolve()))
@@ -153,7 +182,7 @@ def main(argv: list[str] | None = None) -> int:
         tmp = tempfile.TemporaryDirectory(prefix="tactilemake-prof-")
         project = Path(tmp.name)
         print(f"generating synthetic project in {project} ...", file=sys.stderr)
-        write_project(project)
+        write_project(project, bends=args.bends, bend_spread=args.bend_spread)
     else:
         project = args.project.resolve()
     if args.prof_dir:

@@ -1,8 +1,10 @@
 """Benchmark tactilemake: full build of a large synthetic project, no-op builds, lazy imports.
 
-    python benchmarks/run.py [--builds 1] [--runs 5] [--jobs 1] [--source DIR] [--keep DIR] [--json-out FILE]
+    python benchmarks/run.py [--bends 20] [--builds 1] [--runs 5] [--jobs 1] [--source DIR] [--keep DIR]
+                             [--json-out FILE]
 
-1. Generates the synthetic project (benchmarks/make_synthetic.py) into a temporary folder.
+1. Generates the synthetic project (benchmarks/make_synthetic.py) into a temporary folder: by
+   default with 20 bend areas (issue 3); ``--bends 0`` gives the flat-only project of before.
 2. Times a full ``tactilemake build --json`` of it in a subprocess: wall seconds, peak RSS of the
    process tree (``os.wait4``), and the seconds of each task from the JSON report.
 3. Times a no-op ``tactilemake build specs/`` against ``python -c "import doit, pydantic, yaml"``:
@@ -21,8 +23,9 @@ while tactilemake/ is being edited::
 Wall seconds on this shared 2-core machine swing by about 30 % with other work; CPU seconds
 (user + system of the build's process tree) are reported beside them and are steadier.
 
-Prints a results table; targets: full build < 15 s, peak memory < 2 GB, no-op <= 2x the bare
-imports, no heavy imports. Exits 1 if a target is missed (2 if a build fails).
+Prints a results table; targets: full build (every stage, nested cut sheets included) < 30 s
+and peak memory < 3 GB with bends (< 15 s and < 2 GB flat-only), no-op <= 2x the bare imports,
+no heavy imports. Exits 1 if a target is missed (2 if a build fails).
 """
 
 from __future__ import annotations
@@ -45,11 +48,11 @@ HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 sys.path.insert(0, str(HERE))
 
-from make_synthetic import write_project  # noqa: E402
+from make_synthetic import DEFAULT_BEND_SPREAD, DEFAULT_BENDS, write_project  # noqa: E402
 
 HEAVY = ("build123d", "OCP", "trimesh", "skimage", "scipy")
-TARGET_BUILD_S = 15.0
-TARGET_RSS_MB = 2048.0
+#: (full build seconds, peak RSS MB): issue 3's target with bends, the earlier one flat-only.
+TARGETS = {"bends": (30.0, 3072.0), "flat": (15.0, 2048.0)}
 TARGET_NOOP_RATIO = 2.0
 
 
@@ -172,6 +175,18 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--builds", type=int, default=1, help="full builds from scratch (median; default 1)")
     p.add_argument("--jobs", type=int, default=1, help="tactilemake build -j for the full build")
     p.add_argument("--seed", type=int, default=7)
+    p.add_argument(
+        "--bends",
+        type=int,
+        default=DEFAULT_BENDS,
+        help=f"bend areas in the synthetic drawing (default {DEFAULT_BENDS}; 0: the flat-only project)",
+    )
+    p.add_argument(
+        "--bend-spread",
+        type=int,
+        default=DEFAULT_BEND_SPREAD,
+        help=f"most layers between a bend's seam neighbours (default {DEFAULT_BEND_SPREAD})",
+    )
     p.add_argument("--json-out", type=Path, help="also write all figures here as JSON")
     p.add_argument("--source", type=Path, help="measure DIR/tactilemake instead of the installed one")
     args = p.parse_args(argv)
@@ -205,8 +220,13 @@ def main(argv: list[str] | None = None) -> int:
     try:
         # (a) generate -----------------------------------------------------------------------------
         print(f"generating synthetic project in {project} ...", file=sys.stderr)
-        made = write_project(project, seed=args.seed)
+        made = write_project(project, seed=args.seed, bends=args.bends, bend_spread=args.bend_spread)
         results["synthetic"] = {
+            "variant": "bends" if args.bends else "flat",
+            "bends": len(made.bends),
+            "bend_spread": args.bend_spread if args.bends else None,
+            "planar_bends": [b["name"] for b in made.bends if "planar" in b["setting"]],
+            "bend_areas": made.bends,
             "size_px": [made.width, made.height],
             "areas": made.areas,
             "relations": made.relations,
@@ -220,9 +240,11 @@ def main(argv: list[str] | None = None) -> int:
         # (b) full build ---------------------------------------------------------------------------
         cmd = [*tm, "build", "--json", "-j", str(args.jobs), "specs/"]
         builds: list[tuple[Measured, dict[str, float]]] = []
+        load_at_builds: list[float] = []
         for i in range(args.builds):
             print(f"full build {i + 1}/{args.builds} ...", file=sys.stderr)
             shutil.rmtree(project / "out", ignore_errors=True)
+            load_at_builds.append(round(os.getloadavg()[0], 2))
             full = run_measured(cmd, project)
             if full.returncode != 0:
                 print(full.stdout, full.stderr, file=sys.stderr)
@@ -237,11 +259,18 @@ def main(argv: list[str] | None = None) -> int:
             "cpu_seconds": round(full.cpu_seconds, 2),
             "system_seconds": round(full.system_seconds, 2),
             "all_seconds": [round(b[0].seconds, 2) for b in builds],
+            "all_cpu_seconds": [round(b[0].cpu_seconds, 2) for b in builds],
+            "loadavg_1min_at_start": load_at_builds,
             "max_rss_mb": round(max(b[0].max_rss_mb for b in builds), 1),
             "task_seconds": task_s,
             "outside_tasks_seconds": round(full.seconds - sum(task_s.values()), 2),
             "layers_built": len(manifest["layers"]),
             "pieces": manifest["pieces"],
+            "bend_groups": len(manifest.get("bend_groups", [])),
+            "sheets": manifest.get("sheets"),
+            "sheet_files": sorted(
+                f.name for f in (project / "out/synthetic/layered-depth-diagram/sheets").glob("sheet-*")
+            ),
         }
 
         # (c) no-op build vs bare imports ---------------------------------------------------------
@@ -308,8 +337,10 @@ def main(argv: list[str] | None = None) -> int:
             cleanup.cleanup()
 
     fb, no, hv = results["full_build"], results["noop"], results["heavy_imports"]
-    ok_build = fb["seconds"] < TARGET_BUILD_S
-    ok_rss = fb["max_rss_mb"] < TARGET_RSS_MB
+    target_s, target_mb = TARGETS[results["synthetic"]["variant"]]
+    results["targets"] = {"build_s": target_s, "rss_mb": target_mb, "noop_ratio": TARGET_NOOP_RATIO}
+    ok_build = fb["seconds"] < target_s
+    ok_rss = fb["max_rss_mb"] < target_mb
     ok_noop = no["ratio"] <= TARGET_NOOP_RATIO
     ok_help, ok_noop_imp = not hv["help"], not hv["noop_build"]
     yes = lambda ok: "yes" if ok else "NO"  # noqa: E731
@@ -318,12 +349,27 @@ def main(argv: list[str] | None = None) -> int:
         ("synthetic project", f"{s['size_px'][0]}x{s['size_px'][1]} px, {s['areas']} areas", "", ""),
         ("", f"{s['relations']} relations, {s['layers']} layers", "", ""),
         (
+            "",
+            f"{s['bends']} bend areas ({len(s['planar_bends'])} planar), seams <= {s['bend_spread']} layers"
+            if s["bends"]
+            else "flat only (no bends)",
+            "",
+            "",
+        ),
+        (
             f"full build (-j {args.jobs}, median of {args.builds})",
             f"{fb['seconds']:.2f} s wall, {fb['cpu_seconds']:.2f} s CPU ({fb['system_seconds']:.2f} sys)",
-            f"< {TARGET_BUILD_S:g} s",
+            f"< {target_s:g} s",
             yes(ok_build),
         ),
-        ("peak memory (max RSS)", f"{fb['max_rss_mb']:.0f} MB", f"< {TARGET_RSS_MB:g} MB", yes(ok_rss)),
+        (
+            "",
+            f"{fb['pieces']} pieces, {fb['bend_groups']} bend groups, {fb['sheets']} sheets "
+            f"({len(fb['sheet_files'])} SVG/DXF files)",
+            "",
+            "",
+        ),
+        ("peak memory (max RSS)", f"{fb['max_rss_mb']:.0f} MB", f"< {target_mb:g} MB", yes(ok_rss)),
         *[(f"  task {name}", f"{sec:.3f} s", "", "") for name, sec in fb["task_seconds"].items()],
         ("  outside tasks", f"{fb['outside_tasks_seconds']:.2f} s", "", ""),
         (
@@ -356,7 +402,10 @@ def main(argv: list[str] | None = None) -> int:
     print(f"code: {c['imported_from']} ({where}), source sha256 {c['source_sha256']}")
     if c.get("changed_during_run"):
         print("WARNING: tactilemake's source changed during the run; figures mix two versions")
-    print(f"full builds (s): {fb['all_seconds']}")
+    print(
+        f"full builds (s): {fb['all_seconds']} wall, {fb['all_cpu_seconds']} CPU; "
+        f"1-min load average as each began: {fb['loadavg_1min_at_start']}"
+    )
     print(f"no-op runs (s): build {no['build_runs_s']}, bare imports {no['bare_imports_runs_s']}\n")
     print(fmt_table(rows))
     if args.json_out:

@@ -68,6 +68,34 @@ def write_edges(path: Path, border: np.ndarray) -> None:
     Image.fromarray(np.where(border, 0, 255).astype(np.uint8)).save(path)
 
 
+#: The colour code of edge drawings (docs/spec.md): flat interior, border, bend interior, bend border.
+WHITE, BLACK, CYAN, RED = (255, 255, 255), (0, 0, 0), (0, 255, 255), (255, 0, 0)
+
+
+def colour_canvas(rows: int, cols: int) -> np.ndarray:
+    """(rows, cols, 3) uint8: white, with a 1-pixel black frame."""
+    rgb = np.full((rows, cols, 3), 255, dtype=np.uint8)
+    rgb[[0, -1], :] = BLACK
+    rgb[:, [0, -1]] = BLACK
+    return rgb
+
+
+def states(*text: str) -> np.ndarray:
+    """Pixel states from strings: '.' flat, '#' border, 'c' bend interior, 'r' bend border."""
+    from tactilemake.io.edges import BEND, BEND_BORDER, BORDER, FLAT
+
+    code = {".": FLAT, "#": BORDER, "c": BEND, "r": BEND_BORDER}
+    return np.array([[code[ch] for ch in line] for line in text], dtype=np.uint8)
+
+
+def write_rgb(path: Path, rgb: np.ndarray) -> None:
+    """Save an (H, W, 3) uint8 colour-coded edge drawing as an RGB PNG."""
+    from PIL import Image
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    Image.fromarray(np.ascontiguousarray(rgb, dtype=np.uint8)).save(path)
+
+
 @dataclass
 class Project:
     """A project folder with specs/t.yaml and specs/edges.png."""
@@ -102,6 +130,14 @@ class Project:
 def make_project(root: Path, spec: str = SPEC, border: np.ndarray | None = None) -> Project:
     project = Project(root)
     write_edges(project.edges, tiny_edges() if border is None else border)
+    project.write(spec)
+    return project
+
+
+def make_colour_project(root: Path, spec: str, rgb: np.ndarray) -> Project:
+    """A project whose edge drawing is the colour-coded ``rgb`` (see :data:`WHITE` ...)."""
+    project = Project(root)
+    write_rgb(project.edges, rgb)
     project.write(spec)
     return project
 

@@ -208,7 +208,8 @@ def relief(job: Job) -> None:
         group,
         settings=settings,
         cut=table.cut(),
-        names=table.names,
+        # Named areas only: an error about an unnamed bend points at the edge drawing.
+        names=[a["name"] for a in table.meta["labels"] if "at_mm" not in a],
         min_contact_px=int(np.ceil(MIN_CONTACT_MM / table.pixel_mm)),
     )
     write_npy(job.out_dir / "relief.npy", surface)

@@ -156,6 +156,7 @@ def label_areas(
     bend_labels = np.where(bend_px, labels, 0)
     red &= labels == 0
     if red.any() and bend_px.any():
+        red &= np.isin(groups, np.unique(groups[bend_px]))  # only the red lines that touch a bend
         filled = fill_borders(bend_labels)
         labels = np.where(red, filled, labels)
     labels = fill_borders(labels)

@@ -206,11 +206,23 @@ def plan_sheets(
     return groups, thickness
 
 
-def _pieces_of(present: np.ndarray, local: np.ndarray | None, min_part_px: int = 0) -> tuple[np.ndarray, int]:
-    """Label pieces: 4-connected present pixels, cut where the local height jumps."""
+def _pieces_of(
+    present: np.ndarray, local: np.ndarray | None, min_part_px: int = 0, zone: np.ndarray | None = None
+) -> tuple[np.ndarray, int]:
+    """Label pieces: 4-connected present pixels, cut where the local height jumps.
+
+    With ``zone`` (an (H, W) int map), a piece never spans two zones.
+    """
     from scipy import ndimage
 
     coarse, n = ndimage.label(present, structure=FOUR)
+    zones = np.unique(zone[present]) if n and zone is not None else ()
+    if len(zones) > 1:
+        coarse = np.zeros(present.shape, dtype=np.int32)
+        for z in zones.tolist():
+            part, m = ndimage.label(present & (zone == z), structure=FOUR)
+            coarse[part > 0] = part[part > 0] + int(coarse.max())
+        coarse, n = _raster_order(coarse)
     if n == 0 or local is None:
         return coarse, n
     jump_h = present[:, :-1] & present[:, 1:] & (np.abs(local[:, :-1] - local[:, 1:]) >= CUT_STEP)
@@ -256,12 +268,16 @@ def _pieces_of(present: np.ndarray, local: np.ndarray | None, min_part_px: int =
         view = out[sl]
         view[sub] = part[sub]
         next_id += count - 1
-    # Renumber in raster order of first pixel, so numbers read top-left to bottom-right.
+    return _raster_order(out)
+
+
+def _raster_order(out: np.ndarray) -> tuple[np.ndarray, int]:
+    """Renumber in raster order of first pixel, so numbers read top-left to bottom-right."""
     flat = out.ravel()
     firsts = np.unique(flat[flat > 0], return_index=True)[1]
     order = np.argsort(firsts)
     ids = np.unique(flat[flat > 0])[order]
-    remap = np.zeros(next_id, dtype=np.int32)
+    remap = np.zeros(int(out.max()) + 1, dtype=np.int32)
     remap[ids] = np.arange(1, len(ids) + 1)
     return remap[out], len(ids)
 
@@ -271,15 +287,18 @@ def layer_maps(
 ) -> tuple[int, callable]:
     """Number of layers and a function giving the parts of layer L (Algorithm 1).
 
-    The function returns ``[(role, present, local)]``: the pixels of the main and support
-    part and their local height (None where the part is flat everywhere).
+    The function returns ``[(role, present, local, zone)]``: the pixels of the main and support
+    part, their local height (None where the part is flat everywhere) and zones that no piece
+    may span (None: no such limit).
     """
     from scipy import ndimage
 
     n = int(labels.max()) + 1
     base_of = np.full(n, -1, dtype=np.int64)
-    for s in groups:
+    sheet_of = np.zeros(n, dtype=np.int32)
+    for i, s in enumerate(groups, start=1):
         base_of[list(s.labels)] = s.base
+        sheet_of[list(s.labels)] = i
     in_group = base_of[labels] >= 0  # (H, W) bool
     # Flat areas outside bend groups: integer heights, compared as integers.
     flat_h = np.where(in_group, -1, np.floor(relief + LIFT_EPS)).astype(np.int16)
@@ -288,6 +307,7 @@ def layer_maps(
     if groups:
         box = ndimage.find_objects(in_group.astype(np.uint8))[0]
         g_in = in_group[box]
+        gid = sheet_of[labels[box]]
         base = base_of[labels[box]].astype(np.float32)
         b = thickness.astype(np.float32)[labels[box]]
         h = relief[box]
@@ -297,10 +317,10 @@ def layer_maps(
             top_index, int(max(s.base for s in groups) + thickness.max()), int(np.floor(lifted[g_in].max()))
         )
 
-    def maps(level: int) -> list[tuple[str, np.ndarray, np.ndarray | None]]:
+    def maps(level: int) -> list[tuple[str, np.ndarray, np.ndarray | None, np.ndarray | None]]:
         main = flat_h >= level
         if box is None:
-            return [("main", main, None)]
+            return [("main", main, None, None)]
         within = g_in & (base <= level) & (level <= base + b)
         main[box] |= within | (g_in & (lifted >= level))
         local = np.zeros(main.shape, dtype=np.float32)
@@ -308,7 +328,12 @@ def layer_maps(
         support = np.zeros(main.shape, dtype=bool)
         support[box] = within & (lifted >= level)
         bent = bool(np.abs(local[box][within]).max() > 1e-6) if within.any() else False
-        return [("main", main, local if bent else None), ("support", support, None)]
+        # Above its base layer, a group's flat parts lie under its raised sheet, which may cover
+        # areas outside the group on its base layer: joined to those, a piece would interlock.
+        zone = np.zeros(main.shape, dtype=np.int32)
+        zone[box] = np.where(g_in & ~within & (level > base), gid, 0)
+        zone = zone if zone.any() else None
+        return [("main", main, local if bent else None, zone), ("support", support, None, None)]
 
     return top_index + 1, maps
 
@@ -373,14 +398,14 @@ def extract_layers(
     for level in range(count):
         above = maps(level + 1) if level + 1 < count else None
         covered = above[0][1] if above else np.zeros(labels.shape, dtype=bool)
-        for role, present, local in parts:
+        for role, present, local, zone in parts:
             if not present.any():
                 continue
             if local is None:
                 np.maximum(top, level + 1, out=top, where=present)
             else:
                 np.maximum(top, level + local + 1, out=top, where=present)
-            plab, _ = _pieces_of(present, local, min_part)
+            plab, _ = _pieces_of(present, local, min_part, zone)
             coarse_local = (
                 local[::step, ::step]
                 if local is not None

@@ -1,0 +1,152 @@
+"""The shipped example specs/madonna.yaml, built in a copy of specs/ in tmp_path (never in the
+repository's out/): its size, its bends, and the stacked layers against the solved relief."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from tactilemake.cli import main
+
+SPECS = Path(__file__).resolve().parents[1] / "specs"
+LDD = "layered-depth-diagram"
+
+pytestmark = pytest.mark.slow  # one build of about 6 s
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory) -> Path:
+    root = tmp_path_factory.mktemp("madonna")
+    shutil.copytree(SPECS, root / "specs")
+    assert main(["-C", str(root), "build", "specs/madonna.yaml"]) == 0
+    return root
+
+
+def manifest(root: Path) -> dict:
+    return json.loads((root / "out" / "madonna" / LDD / "manifest.json").read_text())
+
+
+def cache(root: Path, *parts: str) -> Path:
+    return root.joinpath("out", "madonna", ".build", *parts)
+
+
+def spec() -> dict:
+    return yaml.safe_load((SPECS / "madonna.yaml").read_text(encoding="utf-8"))
+
+
+def test_the_example_is_a_full_sized_diagram(built):
+    m = manifest(built)
+    assert len(m["heights"]) == len(spec()["areas"]) >= 25
+    assert len(spec()["depth"]) >= 20
+    levels = sorted({layer["layer"] for layer in m["layers"]})
+    assert levels == list(range(len(levels))) and len(levels) >= 6
+    assert m["unnamed_areas"] == []
+    assert m["size_mm"] == [300.0, 400.0]
+
+
+def test_the_example_has_a_planar_bend_a_bend_with_t_and_a_discontinuity_on_a_bend(built):
+    areas = spec()["areas"]
+    settings = {name: a["bend"] for name, a in areas.items() if isinstance(a, dict) and "bend" in a}
+    m = manifest(built)
+    groups = [set(g["areas"]) for g in m["bend_groups"]]
+    assert len(groups) >= 2
+    planar = [name for name, s in settings.items() if isinstance(s, dict) and s.get("planar")]
+    with_t = [name for name, s in settings.items() if isinstance(s, dict) and "t" in s]
+    assert planar and with_t
+    assert next(g for g in groups if planar[0] in g) != next(g for g in groups if with_t[0] in g)
+    # mary_cuff_right > mary_arm_right: two areas of one bend, the cuff one layer up (relative).
+    assert "mary_cuff_right > mary_arm_right" in spec()["depth"]
+    assert any({"mary_cuff_right", "mary_arm_right"} <= g for g in groups)
+    assert (m["heights"]["mary_arm_right"], m["heights"]["mary_cuff_right"]) == (0, 1)
+    # The cuff rides on a second bent piece, one layer above the arm's sheet on its base layer.
+    (arm_group,) = [g for g in m["bend_groups"] if "mary_arm_right" in g["areas"]]
+    base = arm_group["base_layer"]
+    pieces = json.loads(cache(built, "layers", "layers.json").read_text())["pieces"]
+    bent = {(p["layer"], a) for p in pieces if p["bent"] for a in p["areas"]}
+    assert {(base, "mary_arm_right"), (base, "mary_cuff_right"), (base + 1, "mary_cuff_right")} <= bent
+    assert (base + 1, "mary_arm_right") not in bent
+
+
+def test_restacking_reproduces_the_solved_relief(built):
+    m = manifest(built)
+    verify = m["verify"]
+    assert verify["flat_max_error_layers"] == 0
+    assert verify["bend_max_error_layers"] <= 1
+    assert verify["max_gap_layers"] < 1
+    assert verify["max_overlap_layers"] <= 1e-4
+    relief = np.load(cache(built, "relief", "relief.npy"))
+    labels = np.load(cache(built, "areas", "labels.npy")).astype(np.int32)
+    table = json.loads(cache(built, "areas", "areas.json").read_text())
+    assert relief.shape == labels.shape == tuple(table["shape"])
+    names = [a["name"] for a in table["labels"]]
+    height = np.array([0] + [m["heights"][n] for n in names])
+    in_group = np.zeros(len(names) + 1, dtype=bool)
+    for g in m["bend_groups"]:
+        in_group[[names.index(n) + 1 for n in g["areas"]]] = True
+    outside = ~in_group[labels]
+    # Outside the bend groups the relief is each area's solved height.
+    assert (relief[outside] == height[labels][outside]).all()
+    # Inside, bends stay between the lowest and highest layer of their groups' areas.
+    assert relief[~outside].min() >= 0 and relief.max() <= max(m["heights"].values()) + 1
+
+
+def raster(piece: dict, shape: tuple[int, int], pixel_mm: float) -> np.ndarray:
+    """(H, W) bool: the piece's outline less its holes, filled (PIL's scanline fill, to a pixel)."""
+    from PIL import Image, ImageDraw
+
+    image = Image.new("1", (shape[1], shape[0]), 0)
+    draw = ImageDraw.Draw(image)
+    for ring, fill in [(piece["outer"], 1), *((h, 0) for h in piece["holes"])]:
+        draw.polygon([(x, y) for x, y in (np.asarray(ring) / pixel_mm - 0.5).tolist()], fill=fill)
+    return np.asarray(image)
+
+
+def test_pieces_stacked_from_their_outlines_give_back_the_relief(built):
+    """Rasterise every piece of layers.json and stack them.
+
+    A flat piece's top is its layer + 1; a bent piece's lies between layer + lowest + 1 and
+    layer + highest + 1 of its local heights. Checked at pixels 3 or more pixels inside an area
+    and the image, where the smoothed, simplified outlines (within a pixel of the pixel edges)
+    and the fill rule cannot matter.
+    """
+    from scipy import ndimage
+
+    relief = np.load(cache(built, "relief", "relief.npy")).astype(np.float64)
+    labels = np.load(cache(built, "areas", "labels.npy")).astype(np.int32)
+    data = json.loads(cache(built, "layers", "layers.json").read_text())
+    pixel_mm = json.loads(cache(built, "areas", "areas.json").read_text())["pixel_mm"]
+    top_lo = np.full(labels.shape, -np.inf)
+    top_hi = np.full(labels.shape, -np.inf)
+    under_bent = np.zeros(labels.shape, dtype=bool)
+    for p in data["pieces"]:
+        inside = raster(p, labels.shape, pixel_mm)
+        lo, hi = p["local_layers"]
+        np.maximum(top_lo, p["layer"] + lo + 1, out=top_lo, where=inside)
+        np.maximum(top_hi, p["layer"] + hi + 1, out=top_hi, where=inside)
+        if p["bent"]:
+            under_bent |= inside
+    padded = np.pad(labels, 3, constant_values=-1)
+    interior = (ndimage.maximum_filter(padded, size=7) == ndimage.minimum_filter(padded, size=7))[3:-3, 3:-3]
+    assert interior.mean() > 0.8
+    # Away from bent sheets, the stack is exactly one layer above the relief ...
+    flat = interior & ~under_bent
+    assert flat.sum() > 100_000
+    assert (top_hi[flat] == relief[flat] + 1).all()
+    assert (top_lo[flat] == relief[flat] + 1).all()
+    # ... and under them the relief + 1 lies within the range of the pieces on top (local heights
+    # are stored to 3 decimals).
+    bent = interior & under_bent
+    assert bent.sum() > 100_000
+    assert (top_lo[bent] <= relief[bent] + 1 + 1e-3).all()
+    assert (top_hi[bent] >= relief[bent] + 1 - 1e-3).all()
+
+
+def test_second_build_is_built_0(built, cli):
+    result = cli("-C", str(built), "build", "specs/madonna.yaml")
+    assert result.code == 0
+    assert result.out.splitlines()[-1] == "built 0, up to date 10, failed 0"
