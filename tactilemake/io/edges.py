@@ -48,16 +48,23 @@ class EdgeDrawing:
 def classify_rgb(rgb: np.ndarray) -> np.ndarray:
     """Pixel states of an (H, W, 3) uint8 image by the colour code above.
 
-    Colours off the code fall back to lightness: dark is a border, light an interior.
+    Each channel counts as on at 128 or more. Colours off the code fall back to
+    lightness: dark (channel sum under 384) is a border, light an interior.
     """
     hi = rgb >= 128
-    r, g, b = hi[..., 0], hi[..., 1], hi[..., 2]
-    state = np.where(rgb.astype(np.uint16).sum(axis=2) < 384, BORDER, FLAT).astype(np.uint8)
-    state[r & g & b] = FLAT
-    state[~r & ~g & ~b] = BORDER
-    state[~r & g & b] = BEND
-    state[r & ~g & ~b] = BEND_BORDER
+    code = hi[..., 0].astype(np.uint8) << 2 | hi[..., 1].astype(np.uint8) << 1 | hi[..., 2]
+    state = _STATE_OF_CODE[code]
+    off = _OFF_CODE[code]
+    if off.any():
+        dark = rgb[off].astype(np.uint16).sum(axis=1) < 384
+        state[off] = np.where(dark, BORDER, FLAT)
     return state
+
+
+# (r, g, b) on/off -> state; None for colours off the code.
+_CODES = {(1, 1, 1): FLAT, (0, 0, 0): BORDER, (0, 1, 1): BEND, (1, 0, 0): BEND_BORDER}
+_STATE_OF_CODE = np.array([_CODES.get((c >> 2 & 1, c >> 1 & 1, c & 1), 0) for c in range(8)], np.uint8)
+_OFF_CODE = np.array([(c >> 2 & 1, c >> 1 & 1, c & 1) not in _CODES for c in range(8)])
 
 
 def _check_size(rows: int, cols: int, shown: str, fix: str) -> None:

@@ -211,75 +211,57 @@ def _pieces_of(
 ) -> tuple[np.ndarray, int]:
     """Label pieces: 4-connected present pixels, cut where the local height jumps.
 
-    With ``zone`` (an (H, W) int map), a piece never spans two zones.
+    With ``zone`` (an (H, W) int map), a piece never spans two zones. Parts smaller than
+    ``min_part_px`` that a jump split off a larger piece stay joined to it. Pieces are
+    numbered in raster order of their first pixel.
     """
     from scipy import ndimage
 
-    coarse, n = ndimage.label(present, structure=FOUR)
-    zones = np.unique(zone[present]) if n and zone is not None else ()
-    if len(zones) > 1:
-        coarse = np.zeros(present.shape, dtype=np.int32)
-        for z in zones.tolist():
-            part, m = ndimage.label(present & (zone == z), structure=FOUR)
-            coarse[part > 0] = part[part > 0] + int(coarse.max())
-        coarse, n = _raster_order(coarse)
-    if n == 0 or local is None:
-        return coarse, n
-    jump_h = present[:, :-1] & present[:, 1:] & (np.abs(local[:, :-1] - local[:, 1:]) >= CUT_STEP)
-    jump_v = present[:-1, :] & present[1:, :] & (np.abs(local[:-1, :] - local[1:, :]) >= CUT_STEP)
-    if not (jump_h.any() or jump_v.any()):
-        return coarse, n
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
-    split = np.unique(np.concatenate([coarse[:, :-1][jump_h], coarse[:-1, :][jump_v]]))
-    out = coarse.copy()
-    next_id = n + 1
-    boxes = ndimage.find_objects(coarse)
-    for k in split.tolist():
-        sl = boxes[k - 1]
-        sub = coarse[sl] == k
-        loc = local[sl]
-        idx = -np.ones(sub.shape, dtype=np.int64)
-        idx[sub] = np.arange(int(sub.sum()))
-        rows, cols = [], []
-        for a, b in (
-            ((slice(None), slice(None, -1)), (slice(None), slice(1, None))),
-            ((slice(None, -1), slice(None)), (slice(1, None), slice(None))),
-        ):
-            ok = sub[a] & sub[b] & (np.abs(loc[a] - loc[b]) < CUT_STEP)
-            rows.append(idx[a][ok])
-            cols.append(idx[b][ok])
-        m = int(sub.sum())
-        r, c = np.concatenate(rows), np.concatenate(cols)
-        graph = coo_matrix((np.ones(len(r), dtype=np.int8), (r, c)), shape=(m, m))
-        count, comp = connected_components(graph, directed=False)
-        # Keep the first part's id; number the others after all coarse pieces.
-        new = np.where(comp == comp[0], k, next_id + comp - (comp > comp[0]))
-        part = np.zeros(sub.shape, dtype=np.int64)
-        part[sub] = new
-        sizes = np.bincount(new - new.min())
-        small = sizes[new - new.min()] < min_part_px
-        if small.any() and not small.all():
-            keep = sub.copy()
-            keep[sub] = ~small
-            idx_r, idx_c = ndimage.distance_transform_edt(~keep, return_distances=False, return_indices=True)
-            part = np.where(sub & ~keep, part[idx_r, idx_c], part)
-        view = out[sl]
-        view[sub] = part[sub]
-        next_id += count - 1
-    return _raster_order(out)
-
-
-def _raster_order(out: np.ndarray) -> tuple[np.ndarray, int]:
-    """Renumber in raster order of first pixel, so numbers read top-left to bottom-right."""
-    flat = out.ravel()
-    firsts = np.unique(flat[flat > 0], return_index=True)[1]
-    order = np.argsort(firsts)
-    ids = np.unique(flat[flat > 0])[order]
-    remap = np.zeros(int(out.max()) + 1, dtype=np.int32)
-    remap[ids] = np.arange(1, len(ids) + 1)
-    return remap[out], len(ids)
+    if local is None and zone is None:
+        return ndimage.label(present, structure=FOUR)
+    link_h = present[:, :-1] & present[:, 1:]
+    link_v = present[:-1, :] & present[1:, :]
+    if zone is not None:
+        link_h &= zone[:, :-1] == zone[:, 1:]
+        link_v &= zone[:-1, :] == zone[1:, :]
+    joined_h, joined_v = link_h, link_v
+    if local is not None:
+        joined_h = link_h & (np.abs(local[:, :-1] - local[:, 1:]) < CUT_STEP)
+        joined_v = link_v & (np.abs(local[:-1, :] - local[1:, :]) < CUT_STEP)
+    # The pixel graph as an image on a grid twice as fine: pixels at even (row, col), the
+    # links between them in between. Its 4-connected components are the pieces, and scipy
+    # numbers them in raster order of their first pixel, which is always a pixel node.
+    rows, cols = present.shape
+    fine = np.zeros((2 * rows - 1, 2 * cols - 1), dtype=bool)
+    fine[::2, ::2] = present
+    fine[::2, 1::2] = joined_h
+    fine[1::2, ::2] = joined_v
+    parts, n = ndimage.label(fine, structure=FOUR)
+    del fine
+    lab = np.ascontiguousarray(parts[::2, ::2])
+    del parts
+    if n == 0 or min_part_px <= 1 or local is None:
+        return lab, n
+    sizes = np.bincount(lab.ravel(), minlength=n + 1)
+    small = sizes < min_part_px
+    small[0] = False
+    # A small part joins the larger part it shares the longest linked border with.
+    a = np.concatenate([lab[:, :-1][link_h], lab[:-1, :][link_v]]).astype(np.int64)
+    b = np.concatenate([lab[:, 1:][link_h], lab[1:, :][link_v]]).astype(np.int64)
+    a, b = np.concatenate([a, b]), np.concatenate([b, a])
+    pick = small[a] & ~small[b]
+    if not pick.any():
+        return lab, n
+    code, count = np.unique(a[pick] * (n + 1) + b[pick], return_counts=True)
+    target = np.arange(n + 1)
+    best: dict[int, tuple[int, int]] = {}
+    for c, k in zip(code.tolist(), count.tolist(), strict=True):
+        src, dst = divmod(c, n + 1)
+        if src not in best or k > best[src][0]:
+            best[src] = (k, dst)
+    for src, (_, dst) in best.items():
+        target[src] = dst
+    return _raster_order(target[lab])
 
 
 def layer_maps(
