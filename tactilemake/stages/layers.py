@@ -264,6 +264,17 @@ def _pieces_of(
     return _raster_order(target[lab])
 
 
+def _raster_order(lab: np.ndarray) -> tuple[np.ndarray, int]:
+    """Renumber labels 1.. in raster order of their first pixel (reading order)."""
+    flat = lab.ravel()
+    ids, firsts = np.unique(flat, return_index=True)
+    keep = ids > 0
+    ids = ids[keep][np.argsort(firsts[keep])]
+    remap = np.zeros(int(lab.max()) + 1, dtype=np.int32)
+    remap[ids] = np.arange(1, len(ids) + 1)
+    return remap[lab], len(ids)
+
+
 def layer_maps(
     relief: np.ndarray, labels: np.ndarray, groups: list[SheetGroup], thickness: np.ndarray
 ) -> tuple[int, callable]:

@@ -296,3 +296,17 @@ def test_trace_slits_cuts_a_step_that_ends_inside_the_piece():
     # Shorter than min_mm (2 mm), it is a corner, not a step to cut.
     assert trace_slits(inside, step_that_ends_inside(), 0.5, pixel_mm=0.5) == []
     assert trace_slits(inside, np.zeros((6, 8)), 0.5, pixel_mm=1.0) == []
+
+
+def test_a_sliver_split_off_by_a_jump_stays_with_its_piece():
+    from tactilemake.stages.layers import _pieces_of
+
+    present = np.ones((6, 12), dtype=bool)
+    local = np.zeros((6, 12), dtype=np.float32)
+    local[:, 6:] = 1.0  # a real step: two pieces
+    local[0, 0] = 0.9  # a 1-pixel part cut off by a jump: too small to be a piece
+    labels, count = _pieces_of(present, local, min_part_px=3)
+    assert count == 2
+    np.testing.assert_array_equal(labels, np.repeat([[1] * 6 + [2] * 6], 6, axis=0))
+    labels, count = _pieces_of(present, local, min_part_px=1)
+    assert count == 3 and labels[0, 0] == 1 and labels[0, 1] == 2
