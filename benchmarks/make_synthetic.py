@@ -51,7 +51,7 @@ DEFAULT_BENDS = 20
 #: Largest height difference (layers) between the seam neighbours of one bend. tactilemake
 #: (5ae753c) cannot yet stack a bend that rises 2 or more layers next to an area of a height
 #: in between ("pieces rest on each other in a cycle"); ``--bend-spread 3`` shows it.
-DEFAULT_BEND_SPREAD = 1
+DEFAULT_BEND_SPREAD = 3
 CYAN, RED = (0, 255, 255), (255, 0, 0)
 
 
