@@ -207,20 +207,28 @@ def plan_sheets(
 
 
 def _pieces_of(
-    present: np.ndarray, local: np.ndarray | None, min_part_px: int = 0, zone: np.ndarray | None = None
+    present: np.ndarray,
+    local: np.ndarray | None,
+    min_part_px: int = 0,
+    zone: np.ndarray | None = None,
+    apart: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> tuple[np.ndarray, int]:
     """Label pieces: 4-connected present pixels, cut where the local height jumps.
 
-    With ``zone`` (an (H, W) int map), a piece never spans two zones. Parts smaller than
+    With ``zone`` (an (H, W) int map), a piece never spans two zones; ``apart`` gives links
+    (horizontal (H, W-1) and vertical (H-1, W) bool) that are always cut. Parts smaller than
     ``min_part_px`` that a jump split off a larger piece stay joined to it. Pieces are
     numbered in raster order of their first pixel.
     """
     from scipy import ndimage
 
-    if local is None and zone is None:
+    if local is None and zone is None and apart is None:
         return ndimage.label(present, structure=FOUR)
     link_h = present[:, :-1] & present[:, 1:]
     link_v = present[:-1, :] & present[1:, :]
+    if apart is not None:
+        link_h &= ~apart[0]
+        link_v &= ~apart[1]
     if zone is not None:
         link_h &= zone[:, :-1] == zone[:, 1:]
         link_v &= zone[:-1, :] == zone[1:, :]
@@ -382,6 +390,16 @@ def extract_layers(
         labels, heights, is_bend, group, names, cut, min_contact_px=int(np.ceil(MIN_CONTACT_MM / pixel_mm))
     )
     count, maps = layer_maps(relief.astype(np.float32), labels, groups, thickness)
+    # A black border between a bend area and any other area is a cut, whatever the heights
+    # on either side (inside a bend, only red borders keep the sheet whole).
+    bend_px = is_bend[labels]
+    apart = None
+    if cut is not None and bend_px.any():
+
+        def across(a: tuple, b: tuple) -> np.ndarray:
+            return (cut[a] | cut[b]) & (labels[a] != labels[b]) & (bend_px[a] | bend_px[b])
+
+        apart = (across(np.s_[:, :-1], np.s_[:, 1:]), across(np.s_[:-1, :], np.s_[1:, :]))
     top = np.full(relief.shape, -np.inf, dtype=np.float32)
     step = 4 if labels.size > 1_000_000 else 1
     min_part = int(MIN_PART_MM2 / pixel_mm**2)
@@ -398,7 +416,8 @@ def extract_layers(
                 np.maximum(top, level + 1, out=top, where=present)
             else:
                 np.maximum(top, level + local + 1, out=top, where=present)
-            plab, _ = _pieces_of(present, local, min_part, zone)
+            near_bend = apart if apart is not None and (present & bend_px).any() else None
+            plab, _ = _pieces_of(present, local, min_part, zone, near_bend)
             coarse_local = (
                 local[::step, ::step]
                 if local is not None

@@ -310,3 +310,22 @@ def test_a_sliver_split_off_by_a_jump_stays_with_its_piece():
     np.testing.assert_array_equal(labels, np.repeat([[1] * 6 + [2] * 6], 6, axis=0))
     labels, count = _pieces_of(present, local, min_part_px=1)
     assert count == 3 and labels[0, 0] == 1 and labels[0, 1] == 2
+
+
+def test_a_black_border_around_a_bend_is_cut_even_where_heights_nearly_agree():
+    # A (0) | bend B | C (2), seams open; D (0) sits in a pocket of the bend behind a black
+    # border. Near A the sheet is barely raised over D (< 0.5 layer), yet D must be cut free.
+    labels = np.full((20, 40), 2)
+    labels[:, :10], labels[:, 30:] = 1, 3
+    labels[15:, 12:28] = 4
+    heights = np.array([0, 0, 0, 2, 0])
+    is_bend = np.array([False, False, True, False, False])
+    group = np.array([0, 0, 1, 0, 0])
+    cut = np.zeros(labels.shape, dtype=bool)
+    cut[14:16, 11:29] = True
+    cut[14:, [11, 12, 27, 28]] = True
+    relief = interpolate_bends(labels, heights, is_bend, group, cut=cut)
+    assert 0 < relief[14, 13] < 0.5  # the sheet just above D's left end
+    result = extract_layers(labels, relief, heights, is_bend=is_bend, group=group, cut=cut, pixel_mm=1.0)
+    layer0 = [p for p in result.pieces if p.layer == 0 and p.role == "main"]
+    assert sorted(p.areas for p in layer0) == [(1, 2, 3), (4,)]
