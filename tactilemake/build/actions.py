@@ -509,6 +509,7 @@ def guide(job: Job) -> None:
             pieces=[piece(p) for p in here],
             order=[p["id"] for p in here],
             page_mm=(job.params["page_width_mm"], job.params["page_height_mm"]),
+            metadata={**job.metadata(key), "layer": str(level)},
         )
         name = f"layer-{level:02d}.svg"
         write_text(folder / name, svg)
@@ -518,7 +519,6 @@ def guide(job: Job) -> None:
         if stale.name not in wanted:
             stale.unlink()
     write_bytes(job.out_dir / "guide.pdf", guide_pdf(svgs))
-    write_text(folder / "inputs-sha256.txt", key + "\n")
 
 
 # -- nesting and sheets -------------------------------------------------------------------------------

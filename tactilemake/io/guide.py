@@ -15,7 +15,7 @@ import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Literal, NamedTuple
-from xml.sax.saxutils import escape
+from xml.sax.saxutils import escape, quoteattr
 
 import numpy as np
 
@@ -568,6 +568,7 @@ def guide_page_svg(
     pieces: list[GuidePiece],
     order: list[str],
     page_mm: tuple[float, float] = (297.0, 210.0),
+    metadata: dict[str, str] | None = None,
 ) -> str:
     """One printable page of the assembly guide, for one layer, as SVG text in true millimetres.
 
@@ -657,9 +658,13 @@ def guide_page_svg(
 
     out = [
         '<?xml version="1.0" encoding="UTF-8"?>',
-        f'<svg xmlns="http://www.w3.org/2000/svg" width="{_f(page_w)}mm" height="{_f(page_h)}mm" '
+        f'<svg xmlns="http://www.w3.org/2000/svg" xmlns:tm="https://tactilemake.org/ns/1" '
+        f'width="{_f(page_w)}mm" height="{_f(page_h)}mm" '
         f'viewBox="0 0 {_f(page_w)} {_f(page_h)}" font-family="sans-serif">',
         f"<title>{escape(f'{title}: layer {layer}')}</title>",
+        "<metadata><tm:build "
+        + " ".join(f"{k}={quoteattr(v)}" for k, v in (metadata or {}).items())
+        + "/></metadata>",
         "<defs>"
         '<pattern id="tm-hatch" patternUnits="userSpaceOnUse" width="1.8" height="1.8" '
         'patternTransform="rotate(45)">'
