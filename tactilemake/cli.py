@@ -108,18 +108,20 @@ def cmd_build(args, project: Path) -> int:
         print(f"built 0, up to date {len(done)}, failed 0", file=sys.stderr if args.json else sys.stdout)
         return 0
 
+    from tactilemake.build import paths
     from tactilemake.build.runner import run_tasks, written_files
 
+    # Signatures of the inputs first: an edit saved during the build must not count as built.
+    before = stamp.snapshot(project, spec_paths, [])
     specs, recipes = _load(project, args.targets)
     tasks = _plan(specs, recipes)
+    files = [f for t in tasks for f in t.file_dep if not f.startswith(str(paths.out_root(project)))]
+    before.update({f: sig for f, sig in stamp.snapshot(project, [], files).items() if f not in before})
     report = run_tasks(tasks, project, jobs=max(1, args.jobs), stream=sys.stderr if args.json else sys.stdout)
     if report.ok:
-        from tactilemake.build import paths
-
         # doit's own state too: if it is damaged or reset, the next build goes through doit.
-        read = [f for t in tasks for f in t.file_dep if not f.startswith(str(project / "out"))]
-        read.append(str(paths.state_file(project)))
-        stamp.record(project, spec_paths, read, written_files(tasks), [t.name for t in tasks])
+        after = [str(paths.state_file(project))]
+        stamp.record(project, spec_paths, before, after, written_files(tasks), [t.name for t in tasks])
     if args.json:
         print(json.dumps(report.as_json()))
     print(report.summary(), file=sys.stderr if args.json else sys.stdout)

@@ -19,3 +19,8 @@ OUT_DIR = "out"
 RECIPES_DIR = "recipes"
 
 log = logging.getLogger("tactilemake")
+
+#: Most layers a diagram may have, and the largest step one relation may ask for: a stack of
+#: 200 sheets is already a sculpture; larger numbers are typing mistakes.
+MAX_LAYERS = 200
+MAX_STEP = 50

@@ -54,8 +54,7 @@ LOAD_ERRORS = [
         "wrong-type",
         "pixel_mm: 0.5",
         "pixel_mm: fine",
-        "specs/t.yaml:2: pixel_mm: input should be a valid number, "
-        "unable to parse string as a number (got 'fine')",
+        "specs/t.yaml:2: pixel_mm: expected a number, got 'fine'",
     ),
     (
         "not-positive",
@@ -64,11 +63,28 @@ LOAD_ERRORS = [
         "specs/t.yaml:2: pixel_mm: input should be greater than 0 (got -1)",
     ),
     (
+        "boolean-for-a-number",
+        "  - kind: layered-depth-diagram",
+        "  - kind: layered-depth-diagram\n    layer_mm: true",
+        "specs/t.yaml:14: outputs[0].layer_mm: expected a number, got True",
+    ),
+    (
+        "parameter-out-of-range",
+        "  - kind: layered-depth-diagram",
+        "  - kind: layered-depth-diagram\n    kerf_mm: -0.1",
+        "specs/t.yaml:14: outputs[0].kerf_mm: must be at least 0, got -0.1",
+    ),
+    (
+        "duplicate-key",
+        "pixel_mm: 0.5",
+        "pixel_mm: 0.5\npixel_mm: 0.4",
+        "specs/t.yaml:3: pixel_mm: duplicate key (first given at line 2)",
+    ),
+    (
         "wrong-type-in-output",
         "  - kind: layered-depth-diagram",
         "  - kind: layered-depth-diagram\n    layer_mm: thick",
-        "specs/t.yaml:14: outputs[0].layer_mm: input should be a valid number, "
-        "unable to parse string as a number (got 'thick')",
+        "specs/t.yaml:14: outputs[0].layer_mm: expected a number, got 'thick'",
     ),
     (
         "seed-with-one-number",

@@ -17,7 +17,7 @@ from tactilemake.build import paths
 from tactilemake.build.job import Job, digest
 from tactilemake.build.registry import STAGES
 from tactilemake.build.stamp import code_digest
-from tactilemake.errors import InputError, SpecError, TactileError
+from tactilemake.errors import InputError, SpecError, StageError, TactileError
 from tactilemake.recipes import RecipeSet
 from tactilemake.spec.model import SpecFile
 from tactilemake.spec.yamlfile import nearest_line
@@ -114,6 +114,8 @@ def run_job(job: Job) -> Any:
         return TaskFailed(
             str(SpecError(job.spec_file, [(nearest_line(job.lines, exc.field), exc.field, exc.message)]))
         )
+    except StageError as exc:
+        return TaskFailed(str(exc))
     except TactileError as exc:
         return TaskFailed(f"{job.task}: {exc}")
     # doit only checks that a folder target exists; record the files written into it, so

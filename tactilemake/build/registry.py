@@ -181,9 +181,22 @@ STAGES: dict[str, StageInfo] = {
 }
 
 
-def get_stage(name: str) -> StageInfo:
-    """The stage registered as ``name``; a KeyError names the known ones."""
-    try:
-        return STAGES[name]
-    except KeyError:
-        raise KeyError(f"unknown stage {name!r} (known: {', '.join(sorted(STAGES))})") from None
+#: Numeric parameters are positive unless listed here with their own lower bound (inclusive).
+LOWER_BOUNDS: dict[str, float] = {"merge_below_mm2": 0.0, "kerf_mm": 0.0, "spacing_mm": 0.0, "margin_mm": 0.0}
+#: Upper bounds (inclusive) where a larger value is certainly a mistake.
+UPPER_BOUNDS: dict[str, float] = {"layer_mm": 50.0, "preview_px": 20000, "resolution_mm": 10.0}
+
+
+def param_problem(name: str, value: Any) -> str | None:
+    """Why ``value`` is out of range for parameter ``name``, or None."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return None
+    low = LOWER_BOUNDS.get(name)
+    if low is None and not value > 0:
+        return f"must be greater than 0, got {value!r}"
+    if low is not None and value < low:
+        return f"must be at least {low:g}, got {value!r}"
+    high = UPPER_BOUNDS.get(name)
+    if high is not None and value > high:
+        return f"must be at most {high:g}, got {value!r}"
+    return None

@@ -68,8 +68,26 @@ def still_built(project: Path, specs: list[Path]) -> list[str] | None:
     return entry["tasks"]
 
 
-def record(project: Path, specs: list[Path], read: list[str], wrote: list[str], tasks: list[str]) -> None:
-    """Remember a complete, successful build of ``specs``."""
+def snapshot(project: Path, specs: list[Path], read: list[str]) -> dict[str, list[int] | None]:
+    """Sizes and times of everything a build reads, taken before it reads them: a file saved
+    while the build runs then differs from the record, and the next build picks it up."""
+    files = sorted(set(read) | {str(p) for p in specs} | set(_recipe_files(project)))
+    return {p: _signature(p) for p in files}
+
+
+def record(
+    project: Path,
+    specs: list[Path],
+    before: dict[str, list[int] | None],
+    after: list[str],
+    wrote: list[str],
+    tasks: list[str],
+) -> None:
+    """Remember a complete, successful build of ``specs``.
+
+    ``before`` is the :func:`snapshot` taken before the build; ``after`` are files (doit's
+    state) whose signature is taken now.
+    """
     from tactilemake.io.atomic import write_text
 
     path = _path(project)
@@ -77,11 +95,10 @@ def record(project: Path, specs: list[Path], read: list[str], wrote: list[str], 
         stamps = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError):
         stamps = {}
-    files = sorted(set(read) | {str(p) for p in specs} | set(_recipe_files(project)))
     stamps[_key(specs)] = {
         "code": code_digest(),
         "recipes": _recipe_files(project),
-        "read": {p: _signature(p) for p in files},
+        "read": {**before, **{p: _signature(p) for p in after}},
         "wrote": sorted(wrote),
         "tasks": tasks,
     }

@@ -95,7 +95,11 @@ def read_png_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
     Image.MAX_IMAGE_PIXELS = None  # our own limit applies, checked above
     try:
         with Image.open(path) as im:
-            if im.mode in ("1", "L", "I", "I;16", "F", "LA"):
+            if im.mode in ("RGBA", "LA", "PA") or "transparency" in im.info:
+                # Transparent pixels count as white paper, whatever colour they store.
+                white = Image.new("RGBA", im.size, (255, 255, 255, 255))
+                im = Image.alpha_composite(white, im.convert("RGBA"))
+            if im.mode in ("1", "L", "I", "I;16", "F"):
                 state = np.where(np.asarray(im.convert("L")) < 128, BORDER, FLAT).astype(np.uint8)
             else:
                 state = classify_rgb(np.asarray(im.convert("RGB")))
@@ -216,13 +220,17 @@ def read_svg_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
             keep = (pix[:, 0] >= 0) & (pix[:, 0] < cols) & (pix[:, 1] >= 0) & (pix[:, 1] < rows)
             # Painter's order, as the SVG shows it: a red stroke drawn over a black one is a seam.
             state[pix[keep, 1], pix[keep, 0]] = kind
-    # User units -> raster pixels, through the viewBox.
-    vb = svg.viewbox
-    if vb is not None and vb.width:
-        unit = doc_w / vb.width * scale
-        to_px = (unit, float(vb.x), float(vb.y))
-    else:
-        to_px = (scale, 0.0, 0.0)
+    # User units -> raster pixels, through the transform svgelements applied to the strokes
+    # (viewBox scale and the centring of preserveAspectRatio).
+    m = se.Matrix(svg.viewbox_transform) if svg.viewbox is not None else se.Matrix()
+    if abs(m.b) > 1e-12 or abs(m.c) > 1e-12 or abs(abs(m.a) - abs(m.d)) > 1e-9 * abs(m.a):
+        raise InputError(
+            FIELD,
+            f"{shown}: its viewBox is stretched unevenly; give the <svg> width and "
+            "height in the proportions of its viewBox",
+        )
+    # col = (x * a + e) * scale  =  (x - x0) * unit  with  unit = a * scale, x0 = -e / a
+    to_px = (m.a * scale, -m.e / m.a, -m.f / m.d)
     return EdgeDrawing(state, width_mm / cols, to_px)
 
 

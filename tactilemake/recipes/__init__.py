@@ -63,7 +63,7 @@ STANDARD_DIR = Path(__file__).parent
 
 def _check(recipe: Recipe, shown: str, lines) -> None:
     """Cross-check a recipe against the stage registry."""
-    from tactilemake.build.registry import STAGES
+    from tactilemake.build.registry import STAGES, param_problem
 
     problems = []
     seen: set[str] = set()
@@ -107,6 +107,8 @@ def _check(recipe: Recipe, shown: str, lines) -> None:
                 )
             elif not _fits(value, want):
                 problems.append((lines(ploc), format_loc(ploc), f"expected {want.__name__}, got {value!r}"))
+            elif param_problem(key, value):
+                problems.append((lines(ploc), format_loc(ploc), param_problem(key, value)))
             elif key in types and types[key] is not want:
                 problems.append(
                     (lines(ploc), format_loc(ploc), f"parameter {key!r} has another type in an earlier stage")

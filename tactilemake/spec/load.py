@@ -7,8 +7,9 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import Discriminator, Field, Tag, ValidationError, create_model
+from pydantic import AfterValidator, Discriminator, Field, Strict, Tag, ValidationError, create_model
 
+from tactilemake.constants import MAX_LAYERS, MAX_STEP
 from tactilemake.errors import SpecError
 from tactilemake.recipes import Recipe, RecipeSet
 from tactilemake.spec.model import SOURCE_KINDS, Area, OutputBase, SpecBase, SpecFile
@@ -21,12 +22,23 @@ _PY = {"float": float, "int": int, "bool": bool, "str": str}
 
 
 def _output_model(recipe: Recipe) -> type[OutputBase]:
-    from tactilemake.build.registry import STAGES
+    from tactilemake.build.registry import STAGES, param_problem
+    from tactilemake.spec.model import Count, Number
+
+    def bounded(name: str):
+        def check(value: Any) -> Any:
+            problem = param_problem(name, value)
+            if problem:
+                raise ValueError(problem)
+            return value
+
+        return AfterValidator(check)
 
     fields: dict[str, Any] = {"kind": (Literal[recipe.name], ...)}  # type: ignore[valid-type]
     for key, default in recipe.defaults().items():
         want = next(STAGES[s.stage].params[key] for s in recipe.stages if key in s.params)
-        fields[key] = (want, want(default))
+        typ = {float: Number, int: Count}.get(want, Annotated[want, Strict()])
+        fields[key] = (Annotated[typ, bounded(key)], want(default))
     return create_model(
         f"Output_{recipe.name.replace('-', '_')}",
         __base__=OutputBase,
@@ -209,6 +221,14 @@ def _check_depth(model: Any, doc: YamlDoc) -> tuple[list, list]:
                             f"unknown area {name!r} ({hint}known: {', '.join(known)})",
                         )
                     )
+            if rel.d > MAX_STEP:
+                problems.append(
+                    (
+                        doc.line(loc),
+                        format_loc(loc),
+                        f"a step of {rel.d} layers is more than the {MAX_STEP} allowed",
+                    )
+                )
             if rel.target == rel.source:
                 problems.append(
                     (doc.line(loc), format_loc(loc), f"relation {text!r} relates an area to itself")
@@ -216,10 +236,9 @@ def _check_depth(model: Any, doc: YamlDoc) -> tuple[list, list]:
             relations.append((i, rel))
     if problems:
         return problems, relations
+    floors = {n: a.min_layer for n, a in model.areas.items()}
     try:
-        solve_heights(
-            known, [r for _, r in relations], floors={n: a.min_layer for n, a in model.areas.items()}
-        )
+        solved = solve_heights(known, [r for _, r in relations], floors=floors)
     except DepthCycleError as exc:
         for cycle, comp in zip(exc.cycles, exc.components, strict=True):
             members = set(comp)
@@ -234,6 +253,18 @@ def _check_depth(model: Any, doc: YamlDoc) -> tuple[list, list]:
                     "depth",
                     f"depth relations form a cycle through {', '.join(cycle)}{extra}; "
                     f"relations {where}; remove or reverse one of them",
+                )
+            )
+    else:
+        top = max(solved.values(), default=0)
+        if top >= MAX_LAYERS:
+            name = max(solved, key=solved.__getitem__)
+            problems.append(
+                (
+                    doc.line(("depth",)),
+                    "depth",
+                    f"the relations stack {name!r} on layer {top}; "
+                    f"a diagram may have at most {MAX_LAYERS} layers",
                 )
             )
     return problems, relations

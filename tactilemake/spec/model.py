@@ -10,11 +10,11 @@ from typing import Annotated, Any, Literal, Union
 from pydantic import (
     AfterValidator,
     BaseModel,
+    BeforeValidator,
     ConfigDict,
     Discriminator,
     Field,
     PlainValidator,
-    PositiveFloat,
     Tag,
     model_validator,
 )
@@ -41,14 +41,26 @@ AreaName = Annotated[str, AfterValidator(_area_name)]
 
 
 class Frozen(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    model_config = ConfigDict(frozen=True, extra="forbid", allow_inf_nan=False)
+
+
+def _no_coercion(value: Any) -> Any:
+    """Numbers must be written as numbers: ``"2"`` or ``true`` is a mistake, not a 2 or a 1."""
+    if isinstance(value, (bool, str)):
+        raise ValueError(f"expected a number, got {value!r}")
+    return value
+
+
+#: A number as written in YAML (an int is fine where a float is wanted; text and booleans are not).
+Number = Annotated[float, BeforeValidator(_no_coercion)]
+Count = Annotated[int, BeforeValidator(_no_coercion)]
 
 
 class Bend(Frozen):
     """How a bend area interpolates between its neighbours (Reichinger et al. 2011, 4.3)."""
 
     #: Inverse-distance power: 1 linear (the default), > 1 C1-continuous seams.
-    t: float | None = Field(None, gt=0)
+    t: Number | None = Field(None, gt=0)
     #: Fit one plane through the surrounding pixels instead.
     planar: bool | None = None
 
@@ -61,8 +73,8 @@ class Bend(Frozen):
 class Area(Frozen):
     """A named area: the 4-connected interior that holds its seed point."""
 
-    seed: tuple[float, float]  # (x, y) in the edge drawing's own units
-    min_layer: int = Field(0, ge=0)
+    seed: tuple[Number, Number]  # (x, y) in the edge drawing's own units
+    min_layer: Count = Field(0, ge=0)
     #: Makes the area a bend area (or sets how a bend drawn in cyan interpolates).
     bend: Bend | None = None
 
@@ -126,8 +138,8 @@ class SpecBase(Frozen):
     artist: str | None = None
     year: Annotated[int | str | None, PlainValidator(lambda v: v if v is None else _year(v))] = None
     source: Source
-    width_mm: PositiveFloat | None = None
-    pixel_mm: PositiveFloat | None = None
+    width_mm: Annotated[Number, Field(gt=0)] | None = None
+    pixel_mm: Annotated[Number, Field(gt=0)] | None = None
     areas: dict[AreaName, Area] = Field(min_length=1)
     depth: tuple[str, ...] = ()
 

@@ -54,16 +54,20 @@ def nearest_line(lines: dict[str, int], field: str) -> int | None:
     return None
 
 
-def _record(node: yaml.Node, loc: Loc, lines: dict[Loc, int]) -> None:
+def _record(node: yaml.Node, loc: Loc, lines: dict[Loc, int], twice: list) -> None:
     if isinstance(node, yaml.MappingNode):
         for key, value in node.value:
             child = (*loc, key.value)
-            lines[child] = key.start_mark.line + 1
-            _record(value, child, lines)
+            line = key.start_mark.line + 1
+            if child in lines:  # YAML would silently keep the last one
+                twice.append((line, format_loc(child), f"duplicate key (first given at line {lines[child]})"))
+                continue
+            lines[child] = line
+            _record(value, child, lines, twice)
     elif isinstance(node, yaml.SequenceNode):
         for i, item in enumerate(node.value):
             lines[(*loc, i)] = item.start_mark.line + 1
-            _record(item, (*loc, i), lines)
+            _record(item, (*loc, i), lines, twice)
 
 
 def read_yaml(path: Path, shown: str) -> YamlDoc:
@@ -88,7 +92,10 @@ def read_yaml(path: Path, shown: str) -> YamlDoc:
     finally:
         loader.dispose()
     lines: dict[Loc, int] = {(): 1}
+    twice: list[tuple[int | None, str, str]] = []
     if node is not None:
         lines[()] = node.start_mark.line + 1
-        _record(node, (), lines)
+        _record(node, (), lines, twice)
+    if twice:
+        raise SpecError(shown, twice)
     return YamlDoc(shown, data, lines)

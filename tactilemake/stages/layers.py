@@ -302,7 +302,7 @@ def layer_maps(
         sheet_of[list(s.labels)] = i
     in_group = base_of[labels] >= 0  # (H, W) bool
     # Flat areas outside bend groups: integer heights, compared as integers.
-    flat_h = np.where(in_group, -1, np.floor(relief + LIFT_EPS)).astype(np.int16)
+    flat_h = np.where(in_group, -1, np.floor(relief + LIFT_EPS)).astype(np.int32)
     top_index = int(flat_h.max())
     box = None
     if groups:
