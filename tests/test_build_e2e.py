@@ -44,7 +44,13 @@ def cut_paths(svg: Path) -> list[str]:
 def test_build_writes_the_layered_depth_diagram(cli, project):
     result = build(cli, project)
     lines = result.out.splitlines()
-    assert [line.split(" (")[0] for line in lines[:-1]] == [f"built  {name}" for name in TASKS]
+    done = [line.split(" (")[0] for line in lines[:-1] if line.startswith("built  ")]
+    assert done == [f"built  {name}" for name in TASKS]
+    # The top pieces of 'right' (layer 1) and 'box' (layer 2) stay exposed: no number on them.
+    assert [line for line in lines if not line.startswith("built")] == [
+        "note: specs/t.yaml: 2 of 4 pieces get no engraved number, because no layer above would hide "
+        "it from the visitor's fingers: 1.1, 2.1; the assembly guide shows where each goes"
+    ]
     assert lines[-1] == f"built {len(TASKS)}, up to date 0, failed 0"
     out = project.output
     assert sorted(p.name for p in (out / "layers").iterdir()) == [

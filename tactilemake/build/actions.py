@@ -119,9 +119,9 @@ def areas(job: Job) -> list[str]:
     seeds = [f"[{(c + 0.5) / scale + x0:.0f}, {(r + 0.5) / scale + y0:.0f}]" for _, r, c in result.unnamed]
     more = f" and {len(seeds) - 5} more" if len(seeds) > 5 else ""
     return [
-        f"{len(seeds)} unnamed area{'s' * (len(seeds) > 1)} larger than merge_below_mm2 sit on "
-        f"layer 0, with seeds at {', '.join(seeds[:5])}{more}; name them in 'areas' or close their "
-        "borders (manifest.json lists them all)"
+        f"warning: {len(seeds)} unnamed area{'s' * (len(seeds) > 1)} larger than merge_below_mm2 "
+        f"{'sit' if len(seeds) > 1 else 'sits'} on layer 0, with seeds at {', '.join(seeds[:5])}{more}; "
+        "name them in 'areas' or close their borders (manifest.json lists them all)"
     ]
 
 
@@ -226,7 +226,15 @@ def _ring(ring) -> list[list[float]]:
     return [[round(float(x), 3), round(float(y), 3)] for x, y in ring]
 
 
-def layers(job: Job) -> None:
+#: Pieces smaller than this (mm2) are hard to pick up, glue and tell apart.
+SMALL_PIECE_MM2 = 10.0
+
+
+def _ids(ids: list[str], most: int = 8) -> str:
+    return ", ".join(ids[:most]) + (f" and {len(ids) - most} more" if len(ids) > most else "")
+
+
+def layers(job: Job) -> list[str]:
     import numpy as np
 
     from tactilemake.stages.assembly import EPS, plan_assembly
@@ -314,6 +322,21 @@ def layers(job: Job) -> None:
             ],
         },
     )
+    notes = []
+    small = [p.id for p in result.pieces if p.area_mm2 < SMALL_PIECE_MM2]
+    if small:
+        notes.append(
+            f"warning: {len(small)} piece{'s' * (len(small) > 1)} smaller than "
+            f"{SMALL_PIECE_MM2:g} mm2, hard to handle: {_ids(small)}; merge or enlarge their areas"
+        )
+    bare = [p.id for p in result.pieces if p.label_xy is None]
+    if bare:
+        notes.append(
+            f"note: {len(bare)} of {len(result.pieces)} pieces get no engraved number, because no "
+            f"layer above would hide it from the visitor's fingers: {_ids(bare)}; the assembly "
+            "guide shows where each goes"
+        )
+    return notes
 
 
 def read_pieces(folder: Path) -> dict[str, Any]:
@@ -535,7 +558,7 @@ def _nest_pieces(data: dict) -> list:
     ]
 
 
-def nest(job: Job) -> None:
+def nest(job: Job) -> list[str]:
     from tactilemake.stages.nesting import nest_pieces
 
     data = read_pieces(job.input_dir("layers"))
@@ -575,6 +598,13 @@ def nest(job: Job) -> None:
             ],
         },
     )
+    if not result.oversized:
+        return []
+    return [
+        f"warning: {_ids(list(result.oversized))} fit{'s' * (len(result.oversized) == 1)} no "
+        f"{p['sheet_width_mm']:g} x {p['sheet_height_mm']:g} mm sheet and got a sheet of "
+        "its own; cut them from larger stock or split their areas"
+    ]
 
 
 def read_nesting(folder: Path):

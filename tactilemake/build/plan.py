@@ -131,7 +131,9 @@ def run_job(job: Job) -> Any:
     if written:
         values["written"] = written
     if warnings:
-        values["warnings"] = [f"{job.spec_file}: {w}" for w in warnings]
+        values["warnings"] = [
+            f"{w.split(': ', 1)[0]}: {job.spec_file}: {w.split(': ', 1)[1]}" for w in warnings
+        ]
     return values or None
 
 

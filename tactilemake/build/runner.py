@@ -82,7 +82,7 @@ class Reporter:
     def add_success(self, task):
         self._done(task.name, "run")
         for warning in (task.values or {}).get("warnings", ()):
-            self._print(f"warning: {warning}")
+            self._print(warning)
 
     def add_failure(self, task, fail):
         from doit.exceptions import TaskFailed

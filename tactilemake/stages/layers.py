@@ -408,8 +408,10 @@ def extract_layers(
     parts = maps(0)
     for level in range(count):
         above = maps(level + 1) if level + 1 < count else None
-        covered = above[0][1] if above else np.zeros(labels.shape, dtype=bool)
+        above_main = above[0][1] if above else np.zeros(labels.shape, dtype=bool)
         for role, present, local, zone in parts:
+            # Numbers go where the next sheet covers them: a support under its own layer's sheet.
+            covered = parts[0][1] if role == "support" else above_main
             if not present.any():
                 continue
             if local is None:

@@ -97,28 +97,23 @@ def trace_rings(
 def label_spot(
     inside: np.ndarray, covered: np.ndarray, need_px: float
 ) -> tuple[tuple[float, float] | None, float]:
-    """Best place for an engraved number: under the next layer if there is room, else anywhere.
+    """Where to engrave a piece's number: the roomiest spot the layer above will cover.
 
-    Returns the (row, col) of the spot and the free radius (px) there.
+    A number on a surface that stays exposed would be felt by every visitor, so there is no
+    spot when nothing covers the piece. Returns the (row, col) of the spot and the free
+    radius (px) there, or (None, 0).
     """
     from scipy import ndimage
 
     # A coarser grid is plenty to place a label and keeps big pieces cheap.
     step = 4 if inside.size > 1_000_000 else 2 if inside.size > 40_000 else 1
-    best: tuple[tuple[float, float] | None, float] = (None, 0.0)
-    for region in (inside & covered, inside):
-        sub = region[::step, ::step]
-        if not sub.any():
-            continue
-        dist = ndimage.distance_transform_edt(np.pad(sub, 1))[1:-1, 1:-1]
-        r, c = np.unravel_index(int(np.argmax(dist)), dist.shape)
-        radius = float(dist[r, c]) * step - step
-        spot = (r * step + (step - 1) / 2, c * step + (step - 1) / 2)
-        if radius >= need_px:
-            return spot, radius
-        if radius > best[1]:
-            best = (spot, radius)
-    return best
+    sub = (inside & covered)[::step, ::step]
+    if not sub.any():
+        return None, 0.0
+    dist = ndimage.distance_transform_edt(np.pad(sub, 1))[1:-1, 1:-1]
+    r, c = np.unravel_index(int(np.argmax(dist)), dist.shape)
+    radius = float(dist[r, c]) * step - step
+    return (r * step + (step - 1) / 2, c * step + (step - 1) / 2), radius
 
 
 def trace_slits(

@@ -173,23 +173,23 @@ def test_restacking_the_layers_gives_back_every_pixels_height():
     assert [len(pieces) for pieces in stack] == [1, 1, 2, 1, 1]
 
 
-def test_number_goes_under_the_next_layer_when_there_is_room():
+def test_number_goes_under_the_next_layer_and_never_on_an_exposed_surface():
     labels = np.ones((40, 40), dtype=np.int32)
     labels[:20, :20] = 2
     layer0, layer1 = layers_of(labels, [0, 0, 1], pixel_mm=1.0, label_mm=4.0)
-    for piece in (layer0[0], layer1[0]):
-        x, y = piece.label_xy
-        assert 0 < x < 20 and 0 < y < 20, "label should lie on the raised block"
-        assert piece.label_mm == 4.0
+    x, y = layer0[0].label_xy
+    assert 0 < x < 20 and 0 < y < 20, "label should lie under the raised block"
+    assert layer0[0].label_mm == 4.0
+    # Nothing covers the top piece: a number there would be felt, so it gets none.
+    assert (layer1[0].label_xy, layer1[0].label_mm) == (None, 0.0)
 
 
-def test_piece_too_small_for_its_number_is_unlabelled():
+def test_no_number_where_the_covered_part_is_too_small_for_it():
     labels = np.ones((40, 40), dtype=np.int32)
     labels[10:12, 10:12] = 2
     layer0, layer1 = layers_of(labels, [0, 0, 1], pixel_mm=1.0, label_mm=4.0)
-    assert layer0[0].label_mm == 4.0
-    x, y = layer0[0].label_xy
-    assert 0 < x < 40 and 0 < y < 40
+    # The base sheet is covered only by a 2 x 2 speck: no room for a number that stays hidden.
+    assert (layer0[0].label_xy, layer0[0].label_mm) == (None, 0.0)
     (speck,) = layer1
     assert speck.label_xy is None
     assert speck.label_mm == 0.0
