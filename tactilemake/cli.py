@@ -117,6 +117,7 @@ def cmd_build(args, project: Path) -> int:
     tasks = _plan(specs, recipes)
     files = [f for t in tasks for f in t.file_dep if not f.startswith(str(paths.out_root(project)))]
     before.update({f: sig for f, sig in stamp.snapshot(project, [], files).items() if f not in before})
+    _remove_unplanned(project, specs, tasks)
     report = run_tasks(tasks, project, jobs=max(1, args.jobs), stream=sys.stderr if args.json else sys.stdout)
     if report.ok:
         # doit's own state too: if it is damaged or reset, the next build goes through doit.
@@ -126,6 +127,22 @@ def cmd_build(args, project: Path) -> int:
         print(json.dumps(report.as_json()))
     print(report.summary(), file=sys.stderr if args.json else sys.stdout)
     return 0 if report.ok else 1
+
+
+def _remove_unplanned(project: Path, specs, tasks) -> None:
+    """Folders under out/<spec>/ that no planned task writes (a renamed output, a stage a
+    recipe dropped) would keep outdated files: remove them."""
+    import shutil
+
+    from tactilemake.build import paths
+
+    planned = {Path(t.job.out) for t in tasks}
+    for spec in specs:
+        root = paths.spec_dir(project, spec.name)
+        cache = root / ".build"
+        for folder in [*root.glob("*"), *cache.glob("*")]:
+            if folder.is_dir() and folder != cache and folder not in planned:
+                shutil.rmtree(folder)
 
 
 def cmd_validate(args, project: Path) -> int:

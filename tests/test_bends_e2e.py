@@ -102,7 +102,7 @@ def test_build_writes_every_output(built):
     assert root.find(f"{SVG}title").text == "Bends: support layer 0"
     manifest = built.manifest()
     assert {"sheets", "material_utilisation", "verify", "gluing_order"} <= set(manifest)
-    assert manifest["sheets"] == 1 and manifest["sheet_files"] == ["sheets/sheet-01.svg"]
+    assert manifest["sheets"] == 1 and manifest["sheet_files"] == ["sheets/sheet-01"]
     assert 0 < manifest["material_utilisation"] < 0.05  # 40 x 30 mm of pieces on a 600 x 400 sheet
 
 

@@ -325,3 +325,15 @@ def test_killed_build_recovers(cli, tmp_path):
     leftovers = [str(p.relative_to(killed.root)) for p in (killed.root / "out").rglob("*.tmp")]
     assert leftovers == []
     assert build(cli, killed).out == f"built 0, up to date {len(TASKS)}, failed 0\n"
+
+
+def test_renamed_output_and_fewer_layers_leave_no_stale_files(cli, project):
+    build(cli, project)
+    old = project.output
+    assert (old / "layers" / "layer-02.svg").is_file()
+    project.edit("  - kind: layered-depth-diagram\n", "  - kind: layered-depth-diagram\n    name: v2\n")
+    project.edit('  - "box >2 bg"\n', '  - "box > bg"\n')  # box no longer reaches layer 2
+    build(cli, project)
+    assert not old.exists(), "the old output folder would still hold cut files"
+    new = old.parent / "v2"
+    assert sorted(p.name for p in (new / "layers").iterdir()) == ["layer-00.svg", "layer-01.svg"]

@@ -339,6 +339,14 @@ def layers(job: Job) -> list[str]:
     return notes
 
 
+def prune(folder: Path, wanted: set[str]) -> None:
+    """Delete what an earlier build left in a writer's own folder: fewer layers or sheets now
+    must not leave old files that someone could cut."""
+    for path in folder.iterdir():
+        if path.name not in wanted and path.is_file():
+            path.unlink()
+
+
 def read_pieces(folder: Path) -> dict[str, Any]:
     return read_json(folder / "layers.json")
 
@@ -396,9 +404,7 @@ def layer_svgs(job: Job) -> None:
             engrave_stroke_mm=job.params["engrave_stroke_mm"],
         )
         write_text(folder / name, svg)
-    for stale in folder.glob("layer-*.svg"):
-        if stale.name not in wanted:
-            stale.unlink()
+    prune(folder, wanted)
 
 
 def preview(job: Job) -> None:
@@ -462,7 +468,7 @@ def manifest(job: Job) -> None:
             "title": v["title"],
             "artist": v["artist"],
             "year": v["year"],
-            "kind": "layered-depth-diagram",
+            "kind": job.kind,
             "generator": job.metadata("")["generator"],
             "inputs_sha256": job.key([data["key"], nested["key"]]),
             "size_mm": [data["width_mm"], data["height_mm"]],
@@ -471,7 +477,8 @@ def manifest(job: Job) -> None:
             "pieces": len(data["pieces"]),
             "sheet_mm": nested["sheet_mm"],
             "sheets": len(nested["sheets"]),
-            "sheet_files": [f"sheets/sheet-{sh['index'] + 1:02d}.svg" for sh in nested["sheets"]],
+            # File stems: the recipe decides which of .svg and .dxf the sheets stage writes.
+            "sheet_files": [f"sheets/sheet-{sh['index'] + 1:02d}" for sh in nested["sheets"]],
             "material_utilisation": nested["utilisation"],
             "sheet_utilisation": [sh["utilisation"] for sh in nested["sheets"]],
             "oversized_pieces": nested["oversized"],
@@ -538,9 +545,7 @@ def guide(job: Job) -> None:
         write_text(folder / name, svg)
         wanted.add(name)
         svgs.append(svg)
-    for stale in folder.glob("layer-*.svg"):
-        if stale.name not in wanted:
-            stale.unlink()
+    prune(folder, wanted)
     write_bytes(job.out_dir / "guide.pdf", guide_pdf(svgs))
 
 
@@ -671,6 +676,4 @@ def sheets(job: Job) -> None:
                 ),
             )
             wanted.add(f"{stem}.dxf")
-    for stale in folder.glob("sheet-*"):
-        if stale.name not in wanted:
-            stale.unlink()
+    prune(folder, wanted)

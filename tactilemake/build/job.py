@@ -39,6 +39,7 @@ class Job:
     out: str  # this task's folder (absolute)
     config_key: str  # hash of this stage's and its upstream stages' configuration
     format: str | None = None  # the file format the recipe asks of a writer
+    kind: str = ""  # the output kind (recipe) this task was planned for
 
     @property
     def out_dir(self) -> Path:

@@ -88,6 +88,7 @@ def plan_spec(spec: SpecFile, recipes: RecipeSet) -> list[PlannedTask]:
                 out=str(folder),
                 config_key=key,
                 format=step.format,
+                kind=output.kind,
             )
             upstream_files = [f for t in upstream for f in t.targets if not f.endswith("/")]
             task = PlannedTask(

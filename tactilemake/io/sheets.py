@@ -139,7 +139,7 @@ def sheet_svg(
         title=title or f"sheet {sheet}",
         metadata={
             **(metadata or {}),
-            "sheet": str(sheet),
+            "sheet": str(sheet + 1),  # numbered from 1, as in the file names
             "pieces": str(len(chosen.placements)),
             "utilisation": f"{chosen.utilisation:.4f}",
         },

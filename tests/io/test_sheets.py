@@ -82,7 +82,7 @@ def test_svg_is_the_sheet_at_true_scale_with_layers(nesting):
     first = place(ENGRAVINGS["2.1"][0], nesting.placement("2.1"))
     np.testing.assert_allclose(path_points(strokes[0]), first, atol=5e-4)
     meta = root.find(f"{SVG}metadata")[0]
-    assert meta.get("spec") == "x.yaml" and meta.get("sheet") == "0" and meta.get("pieces") == "3"
+    assert meta.get("spec") == "x.yaml" and meta.get("sheet") == "1" and meta.get("pieces") == "3"
     assert root.find(f"{SVG}title").text == "sheet 0"
 
 
