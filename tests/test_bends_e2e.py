@@ -315,6 +315,9 @@ def test_unnamed_bend_with_no_flat_neighbour(cli, tmp_path):
 def test_relation_that_a_bend_cannot_take(cli, tmp_path, relation, message):
     project = make_colour_project(tmp_path / "p", SPEC.replace("cuff > ramp", relation), drawing())
     failed_build(cli, project, "heights", message)
+    # validate finds the same problem, without building
+    result = cli("-C", str(project.root), "validate")
+    assert (result.code, result.err) == (1, message + "\n")
 
 
 @pytest.mark.parametrize(

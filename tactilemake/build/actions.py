@@ -130,38 +130,16 @@ def areas(job: Job) -> list[str]:
 
 def heights(job: Job) -> None:
     from tactilemake.spec.relations import parse_relation
-    from tactilemake.stages.heights import solve_heights
+    from tactilemake.stages.heights import bend_problems, solve_heights
 
     table = AreaTable(job.input_dir("areas"))
-    kind = {a["name"]: a["group"] if a["bend"] else 0 for a in table.meta["labels"]}
+    group_of = {a["name"]: a["group"] if a["bend"] else 0 for a in table.meta["labels"]}
     v = job.values
-    relations = []
-    for index, text in v["relations"]:
-        for rel in parse_relation(text):
-            gt, gs = kind[rel.target], kind[rel.source]
-            if gt != gs:
-                field = f"depth[{index}]"
-                if gt and gs:
-                    raise InputError(
-                        field,
-                        f"relation '{text}' crosses bend groups: {rel.target!r} and "
-                        f"{rel.source!r} lie in different bends; relate areas of one bend only",
-                    )
-                bend, flat = (rel.target, rel.source) if gt else (rel.source, rel.target)
-                raise InputError(
-                    field,
-                    f"relation '{text}' joins bend area {bend!r} and flat area {flat!r}; "
-                    "a bend takes its height from its neighbours, so relate flat areas to "
-                    "flat areas and bend areas to areas of the same bend",
-                )
-            relations.append(rel)
-    for name, floor in v["floors"].items():
-        if kind[name] and floor:
-            raise InputError(
-                f"areas.{name}.min_layer",
-                f"{name!r} is a bend area, which takes its height from its neighbours; remove min_layer",
-            )
-    floors = {n: f for n, f in v["floors"].items() if not kind[n]}
+    problems = bend_problems(v["relations"], v["floors"], group_of)
+    if problems:
+        raise InputError(*problems[0])
+    relations = [rel for _, text in v["relations"] for rel in parse_relation(text)]
+    floors = {n: f for n, f in v["floors"].items() if not group_of[n]}
     solved = solve_heights(list(v["floors"]), relations, floors=floors)
     write_json(job.out_dir / "heights.json", {"key": job.key([table.key]), "heights": solved})
 

@@ -35,5 +35,25 @@ def check_inputs(spec: SpecFile) -> None:
             problems.append((spec.line(field), field, problem))
         else:
             owner[int(comp[r, c])] = name
+    if not problems:
+        problems = _bend_problems(spec, drawing)
     if problems:
         raise SpecError(spec.shown, problems)
+
+
+def _bend_problems(spec: SpecFile, drawing) -> list[tuple[int | None, str, str]]:
+    """The checks of the heights stage that need the bends of the drawing."""
+    from tactilemake.stages.areas import label_areas
+    from tactilemake.stages.heights import bend_problems
+
+    m = spec.model
+    scale, x0, y0 = drawing.to_pixels
+    seeds = {
+        n: (math.floor((a.seed[1] - y0) * scale), math.floor((a.seed[0] - x0) * scale))
+        for n, a in m.areas.items()
+    }
+    found = label_areas(drawing.state, seeds, bend_names=[n for n, a in m.areas.items() if a.bend])
+    group_of = {n: int(found.group[k]) if found.bend[k] else 0 for k, n in enumerate(found.names, start=1)}
+    relations = list(enumerate(m.depth))
+    floors = {n: a.min_layer for n, a in m.areas.items()}
+    return [(spec.line(f), f, msg) for f, msg in bend_problems(relations, floors, group_of)]

@@ -141,3 +141,62 @@ def solve_heights(
             h = max(h, min(height[s] - d for s, d in pull[n]))
         height[n] = h
     return {a: height[root[a]] for a in names}
+
+
+def bend_problems(
+    relations: Sequence[tuple[int, str]], floors: Mapping[str, int], group_of: Mapping[str, int]
+) -> list[tuple[str, str]]:
+    """Relations and floors that do not fit the bends found in the drawing.
+
+    Relations join two flat areas or two areas of one bend (whose heights are relative,
+    section 4.4), and a bend area has no floor of its own.
+
+    Parameters
+    ----------
+    relations : sequence of (int, str)
+        The spec's ``depth`` entries with their index.
+    floors : mapping of str to int
+        ``min_layer`` per area.
+    group_of : mapping of str to int
+        Bend group of every area, 0 for flat areas.
+
+    Returns
+    -------
+    list of (field, message)
+    """
+    from tactilemake.spec.relations import parse_relation
+
+    problems = []
+    for index, text in relations:
+        for rel in parse_relation(text):
+            gt, gs = group_of[rel.target], group_of[rel.source]
+            if gt == gs:
+                continue
+            field = f"depth[{index}]"
+            if gt and gs:
+                problems.append(
+                    (
+                        field,
+                        f"relation '{text}' crosses bend groups: {rel.target!r} and "
+                        f"{rel.source!r} lie in different bends; relate areas of one bend only",
+                    )
+                )
+            else:
+                bend, flat = (rel.target, rel.source) if gt else (rel.source, rel.target)
+                problems.append(
+                    (
+                        field,
+                        f"relation '{text}' joins bend area {bend!r} and flat area {flat!r}; "
+                        "a bend takes its height from its neighbours, so relate flat areas to "
+                        "flat areas and bend areas to areas of the same bend",
+                    )
+                )
+    for name, floor in floors.items():
+        if group_of[name] and floor:
+            problems.append(
+                (
+                    f"areas.{name}.min_layer",
+                    f"{name!r} is a bend area, which takes its height from its neighbours; remove min_layer",
+                )
+            )
+    return problems
