@@ -72,10 +72,7 @@ def areas(job: Job) -> list[str]:
     path = Path(job.files[0])
     drawing = read_edges(path, v["edges"], width_mm=v["width_mm"], pixel_mm=v["pixel_mm"])
     scale, x0, y0 = drawing.to_pixels
-    seeds = {
-        name: (int(np.floor((y - y0) * scale)), int(np.floor((x - x0) * scale)))
-        for name, (x, y) in v["seeds"].items()
-    }
+    seeds = {name: drawing.seed_pixel(x, y) for name, (x, y) in v["seeds"].items()}
     px_mm2 = drawing.pixel_mm**2
     result = label_areas(
         drawing.state,

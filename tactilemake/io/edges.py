@@ -39,6 +39,11 @@ class EdgeDrawing:
     pixel_mm: float  # size of one raster pixel on the object
     to_pixels: tuple[float, float, float]  # (scale, x0, y0): col = (x - x0) * scale
 
+    def seed_pixel(self, x: float, y: float) -> tuple[int, int]:
+        """(row, col) of a seed given in the drawing's own units."""
+        scale, x0, y0 = self.to_pixels
+        return math.floor((y - y0) * scale), math.floor((x - x0) * scale)
+
     @property
     def border(self) -> np.ndarray:
         """(H, W) bool: pixels that separate areas (either kind of border)."""

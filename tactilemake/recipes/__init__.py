@@ -54,9 +54,6 @@ class RecipeSet:
     recipes: dict[str, Recipe]
     files: dict[str, str]
 
-    def get(self, name: str) -> Recipe | None:
-        return self.recipes.get(name)
-
 
 STANDARD_DIR = Path(__file__).parent
 

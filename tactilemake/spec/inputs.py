@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 from tactilemake.errors import InputError, SpecError
 from tactilemake.spec.model import SpecFile
 
@@ -22,13 +20,12 @@ def check_inputs(spec: SpecFile) -> None:
         drawing = read_edges(spec.resolve(src), src, width_mm=m.width_mm, pixel_mm=m.pixel_mm)
     except InputError as exc:
         raise SpecError(spec.shown, [(spec.line(exc.field), exc.field, exc.message)]) from None
-    scale, x0, y0 = drawing.to_pixels
     comp, _, _ = interiors(drawing.state)
     owner: dict[int, str] = {}
     problems = []
     for name, area in m.areas.items():
         x, y = area.seed
-        r, c = math.floor((y - y0) * scale), math.floor((x - x0) * scale)
+        r, c = drawing.seed_pixel(x, y)
         field = f"areas.{name}"
         problem = seed_problem(drawing.state, comp, r, c, owner)
         if problem:
@@ -47,11 +44,7 @@ def _bend_problems(spec: SpecFile, drawing) -> list[tuple[int | None, str, str]]
     from tactilemake.stages.heights import bend_problems
 
     m = spec.model
-    scale, x0, y0 = drawing.to_pixels
-    seeds = {
-        n: (math.floor((a.seed[1] - y0) * scale), math.floor((a.seed[0] - x0) * scale))
-        for n, a in m.areas.items()
-    }
+    seeds = {n: drawing.seed_pixel(*a.seed) for n, a in m.areas.items()}
     found = label_areas(drawing.state, seeds, bend_names=[n for n, a in m.areas.items() if a.bend])
     group_of = {n: int(found.group[k]) if found.bend[k] else 0 for k, n in enumerate(found.names, start=1)}
     relations = list(enumerate(m.depth))

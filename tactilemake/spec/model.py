@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, Union
 
 from pydantic import (
     AfterValidator,
@@ -166,6 +166,3 @@ class SpecFile:
     def line(self, field: str) -> int | None:
         """Line of ``field`` or of the nearest enclosing field."""
         return nearest_line(self.lines, field)
-
-
-SourceKind = Literal["edges"]
