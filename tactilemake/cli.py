@@ -56,7 +56,8 @@ def _spec_paths(project: Path, targets: list[str]) -> list[Path]:
         # Like make -C and git -C: relative targets are relative to the project directory.
         path = path if path.is_absolute() else project / path
         if path.is_dir():
-            found.extend(sorted(p for p in path.rglob("*.yaml") if p.is_file()))
+            # The specs directly in the folder: its subfolders hold their drawings.
+            found.extend(sorted(p for p in path.iterdir() if p.suffix in (".yaml", ".yml") and p.is_file()))
         elif path.is_file():
             found.append(path)
         else:

@@ -97,7 +97,7 @@ def read_png_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
     from PIL import Image
 
     _rows, cols = png_size(path, shown)
-    Image.MAX_IMAGE_PIXELS = None  # our own limit applies, checked above
+    limit, Image.MAX_IMAGE_PIXELS = Image.MAX_IMAGE_PIXELS, None  # our own limit applies, checked above
     try:
         with Image.open(path) as im:
             if im.mode in ("RGBA", "LA", "PA") or "transparency" in im.info:
@@ -110,6 +110,8 @@ def read_png_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
                 state = classify_rgb(np.asarray(im.convert("RGB")))
     except OSError as exc:
         raise InputError(FIELD, f"{shown} is not a readable image ({exc}); save it again as PNG") from None
+    finally:
+        Image.MAX_IMAGE_PIXELS = limit
     if pixel_mm is None:
         assert width_mm is not None
         pixel_mm = width_mm / cols
