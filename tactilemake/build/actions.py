@@ -521,7 +521,11 @@ def guide(job: Job) -> None:
         wanted.add(name)
         svgs.append(svg)
     prune(folder, wanted)
-    write_bytes(job.out_dir / "guide.pdf", guide_pdf(svgs))
+    subject = f"spec {job.spec}, inputs-sha256 {key}"
+    write_bytes(
+        job.out_dir / "guide.pdf",
+        guide_pdf(svgs, title=f"{job.values['title']}: assembly guide", subject=subject),
+    )
 
 
 # -- nesting and sheets -------------------------------------------------------------------------------

@@ -721,7 +721,7 @@ def guide_page_svg(
     return "\n".join(out)
 
 
-def guide_pdf(pages_svg: list[str]) -> bytes:
+def guide_pdf(pages_svg: list[str], *, title: str = "", subject: str = "") -> bytes:
     """One PDF with a page per SVG, each at the SVG's own size; the same pages give the same bytes.
 
     Every page is drawn by CairoSVG into one shared cairo PDF surface (so fonts are embedded once)
@@ -740,6 +740,10 @@ def guide_pdf(pages_svg: list[str]) -> bytes:
     target.restrict_to_version(cairocffi.PDF_VERSION_1_4)
     target.set_metadata(cairocffi.PDF_METADATA_CREATE_DATE, PDF_DATE)
     target.set_metadata(cairocffi.PDF_METADATA_CREATOR, "tactilemake")
+    if title:
+        target.set_metadata(cairocffi.PDF_METADATA_TITLE, title)
+    if subject:  # e.g. the spec name and the hash of the inputs
+        target.set_metadata(cairocffi.PDF_METADATA_SUBJECT, subject)
 
     class _PageSurface(PDFSurface):  # type: ignore[misc]
         """CairoSVG surface that draws onto the next page of ``target``."""
