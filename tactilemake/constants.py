@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import logging
-
 #: All lengths are millimetres; images are indexed (row, col).
 MM_PER_INCH = 25.4
 #: SVG CSS pixels per inch, used when an SVG gives sizes in px.
@@ -18,7 +16,6 @@ OUT_DIR = "out"
 #: Folder, under the project directory, holding a museum's own recipes.
 RECIPES_DIR = "recipes"
 
-log = logging.getLogger("tactilemake")
 
 #: Most layers a diagram may have, and the largest step one relation may ask for: a stack of
 #: 200 sheets is already a sculpture; larger numbers are typing mistakes.
