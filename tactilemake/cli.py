@@ -98,19 +98,24 @@ def _plan(specs, recipes):
     return [t for spec in specs for t in plan_spec(spec, recipes)]
 
 
+def _report(report, as_json: bool) -> int:
+    if as_json:
+        print(json.dumps(report.as_json()))
+    print(report.summary(), file=sys.stderr if as_json else sys.stdout)
+    return 0 if report.ok else 1
+
+
 def cmd_build(args, project: Path) -> int:
     from tactilemake.build import stamp
+    from tactilemake.build.report import BuildReport
 
     spec_paths = _spec_paths(project, args.targets)
     done = stamp.still_built(project, spec_paths)
     if done is not None:  # nothing changed since the last complete build
-        if args.json:
-            print(json.dumps({"tasks": [{"name": n, "status": "up-to-date", "seconds": 0.0} for n in done]}))
-        print(f"built 0, up to date {len(done)}, failed 0", file=sys.stderr if args.json else sys.stdout)
-        return 0
+        return _report(BuildReport.all_up_to_date(done), args.json)
 
     from tactilemake.build import paths
-    from tactilemake.build.runner import run_tasks, written_files
+    from tactilemake.build.runner import remove_unplanned, run_tasks, written_files
 
     # Signatures of the inputs first: an edit saved during the build must not count as built.
     before = stamp.snapshot(project, spec_paths, [])
@@ -118,32 +123,13 @@ def cmd_build(args, project: Path) -> int:
     tasks = _plan(specs, recipes)
     files = [f for t in tasks for f in t.file_dep if not f.startswith(str(paths.out_root(project)))]
     before.update({f: sig for f, sig in stamp.snapshot(project, [], files).items() if f not in before})
-    _remove_unplanned(project, specs, tasks)
+    remove_unplanned(project, [s.name for s in specs], tasks)
     report = run_tasks(tasks, project, jobs=max(1, args.jobs), stream=sys.stderr if args.json else sys.stdout)
     if report.ok:
         # doit's own state too: if it is damaged or reset, the next build goes through doit.
         after = [str(paths.state_file(project))]
         stamp.record(project, spec_paths, before, after, written_files(tasks), [t.name for t in tasks])
-    if args.json:
-        print(json.dumps(report.as_json()))
-    print(report.summary(), file=sys.stderr if args.json else sys.stdout)
-    return 0 if report.ok else 1
-
-
-def _remove_unplanned(project: Path, specs, tasks) -> None:
-    """Folders under out/<spec>/ that no planned task writes (a renamed output, a stage a
-    recipe dropped) would keep outdated files: remove them."""
-    import shutil
-
-    from tactilemake.build import paths
-
-    planned = {Path(t.job.out) for t in tasks}
-    for spec in specs:
-        root = paths.spec_dir(project, spec.name)
-        cache = root / ".build"
-        for folder in [*root.glob("*"), *cache.glob("*")]:
-            if folder.is_dir() and folder != cache and folder not in planned:
-                shutil.rmtree(folder)
+    return _report(report, args.json)
 
 
 def cmd_validate(args, project: Path) -> int:

@@ -331,8 +331,8 @@ def sheet_names(pieces: list[dict]) -> list[tuple[int, str]]:
     return sorted({(p["layer"], p["role"]) for p in pieces}, key=lambda lr: (lr[0], lr[1] != "main"))
 
 
-def layer_file(layer: int, role: str, suffix: str = ".svg") -> str:
-    return f"layer-{layer:02d}{'s' if role == 'support' else ''}{suffix}"
+def layer_file(layer: int, role: str) -> str:
+    return f"layer-{layer:02d}{'s' if role == 'support' else ''}.svg"
 
 
 def engraving(piece: dict) -> list[list[tuple[float, float]]]:

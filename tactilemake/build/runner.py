@@ -4,44 +4,12 @@ from __future__ import annotations
 
 import sys
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO, Any
 
 from tactilemake.build import paths
 from tactilemake.build.plan import PlannedTask, to_doit
-
-
-@dataclass
-class TaskReport:
-    name: str
-    status: str  # "run" | "up-to-date" | "failed"
-    seconds: float
-    message: str = ""
-
-
-@dataclass
-class BuildReport:
-    tasks: list[TaskReport] = field(default_factory=list)
-
-    def count(self, status: str) -> int:
-        return sum(1 for t in self.tasks if t.status == status)
-
-    @property
-    def ok(self) -> bool:
-        return self.count("failed") == 0
-
-    def summary(self) -> str:
-        return (
-            f"built {self.count('run')}, up to date {self.count('up-to-date')}, failed {self.count('failed')}"
-        )
-
-    def as_json(self) -> dict[str, Any]:
-        return {
-            "tasks": [
-                {"name": t.name, "status": t.status, "seconds": round(t.seconds, 3)} for t in self.tasks
-            ]
-        }
+from tactilemake.build.report import BuildReport, TaskReport
 
 
 class Reporter:
@@ -82,7 +50,7 @@ class Reporter:
     def add_success(self, task):
         self._done(task.name, "run")
         for warning in (task.values or {}).get("warnings", ()):
-            self._print(warning)
+            self.say(warning)
 
     def add_failure(self, task, fail):
         from doit.exceptions import TaskFailed
@@ -98,10 +66,10 @@ class Reporter:
         pass
 
     def cleanup_error(self, exception):
-        self._print(f"cleanup error: {exception.get_msg()}")
+        self.say(f"cleanup error: {exception.get_msg()}")
 
     def runtime_error(self, msg):
-        self._print(f"error: {msg}")
+        self.say(f"error: {msg}")
 
     def teardown_task(self, task):
         pass
@@ -115,16 +83,16 @@ class Reporter:
         seconds = time.perf_counter() - self._start.pop(name, time.perf_counter())
         self.report.tasks.append(TaskReport(name, status, seconds, message))
         word = "built " if status == "run" else "FAILED"
-        self._print(f"{word} {name} ({seconds:.2f} s)")
+        self.say(f"{word} {name} ({seconds:.2f} s)")
         if message:
-            self._print(message.rstrip())
+            self.say(message.rstrip())
         self._advance()
 
     def _advance(self) -> None:
         if self._bar is not None:
             self._bar.update(self._bar_task, completed=len(self.report.tasks))
 
-    def _print(self, text: str) -> None:
+    def say(self, text: str) -> None:
         if self._bar is not None:
             self._bar.console.print(text, markup=False, highlight=False)
         else:
@@ -168,7 +136,7 @@ def _drop_damaged_state(project: Path, reporter: Reporter) -> None:
             json.loads(state.read_text(encoding="utf-8"))
     except ValueError:
         state.unlink()
-        reporter._print(f"{state.relative_to(project)} was damaged (an interrupted build?); rebuilding all")
+        reporter.say(f"{state.relative_to(project)} was damaged (an interrupted build?); rebuilding all")
 
 
 def run_tasks(
@@ -191,6 +159,20 @@ def run_tasks(
                 TaskReport(task.name, "failed", 0.0, "not run: an upstream task failed")
             )
     return reporter.report
+
+
+def remove_unplanned(project: Path, spec_names: list[str], tasks: list[PlannedTask]) -> None:
+    """Folders under out/<spec>/ that no planned task writes (a renamed output, a stage a
+    recipe dropped) would keep outdated files: remove them."""
+    import shutil
+
+    planned = {Path(t.job.out) for t in tasks}
+    for name in spec_names:
+        root = paths.spec_dir(project, name)
+        cache = root / ".build"
+        for folder in [*root.glob("*"), *cache.glob("*")]:
+            if folder.is_dir() and folder != cache and folder not in planned:
+                shutil.rmtree(folder)
 
 
 def written_files(tasks: list[PlannedTask]) -> list[str]:

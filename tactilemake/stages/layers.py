@@ -65,9 +65,8 @@ class Layers:
     groups: tuple[SheetGroup, ...]
     thickness: np.ndarray  # (n_labels + 1,) int: bend thickness b per label
     top: np.ndarray  # (H, W) float32: re-stacked top surface height (layers), for verification
-    #: Per layer and role: (level, role, piece number map, local height map), every ``stack_step`` pixels.
+    #: Per layer and role: (level, role, piece number map, local height map), subsampled alike.
     stacks: tuple[tuple[int, str, np.ndarray, np.ndarray], ...]
-    stack_step: int
 
 
 def _pairs(labels: np.ndarray, cut: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -428,7 +427,7 @@ def extract_layers(
             stacks.append((level, role, plab[::step, ::step].copy(), coarse_local.copy()))
             pieces += _cut(plab, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm)
         parts = above
-    return Layers(tuple(pieces), tuple(groups), thickness.astype(np.int32), top, tuple(stacks), step)
+    return Layers(tuple(pieces), tuple(groups), thickness.astype(np.int32), top, tuple(stacks))
 
 
 def _cut(plab, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm) -> list[Piece]:
