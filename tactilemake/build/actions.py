@@ -1,7 +1,8 @@
 """The I/O edge of each stage: read its inputs, call the pure stage, write its outputs.
 
-Each function takes a Job and returns None; errors are raised and turned into task
-failures by :func:`tactilemake.build.plan.run_job`.
+Each function takes a Job and returns None or a list of ``(kind, text)`` remarks ("warning"
+or "note") for the build to print; errors are raised and turned into task failures by
+:func:`tactilemake.build.plan.run_job`.
 """
 
 from __future__ import annotations
@@ -62,7 +63,7 @@ class AreaTable:
 # -- areas --------------------------------------------------------------------------------------------
 
 
-def areas(job: Job) -> list[str]:
+def areas(job: Job) -> list[tuple[str, str]]:
     import numpy as np
 
     from tactilemake.io.edges import read_edges
@@ -116,9 +117,12 @@ def areas(job: Job) -> list[str]:
     seeds = [f"[{(c + 0.5) / scale + x0:.0f}, {(r + 0.5) / scale + y0:.0f}]" for _, r, c in result.unnamed]
     more = f" and {len(seeds) - 5} more" if len(seeds) > 5 else ""
     return [
-        f"warning: {len(seeds)} unnamed area{'s' * (len(seeds) > 1)} larger than merge_below_mm2 "
-        f"{'sit' if len(seeds) > 1 else 'sits'} on layer 0, with seeds at {', '.join(seeds[:5])}{more}; "
-        "name them in 'areas' or close their borders (manifest.json lists them all)"
+        (
+            "warning",
+            f"{len(seeds)} unnamed area{'s' * (len(seeds) > 1)} larger than merge_below_mm2 "
+            f"{'sit' if len(seeds) > 1 else 'sits'} on layer 0, with seeds at {', '.join(seeds[:5])}{more}; "
+            "name them in 'areas' or close their borders (manifest.json lists them all)",
+        )
     ]
 
 
@@ -209,7 +213,7 @@ def _ids(ids: list[str], most: int = 8) -> str:
     return ", ".join(ids[:most]) + (f" and {len(ids) - most} more" if len(ids) > most else "")
 
 
-def layers(job: Job) -> list[str]:
+def layers(job: Job) -> list[tuple[str, str]]:
     import numpy as np
 
     from tactilemake.stages.assembly import EPS, plan_assembly
@@ -301,15 +305,21 @@ def layers(job: Job) -> list[str]:
     small = [p.id for p in result.pieces if p.area_mm2 < SMALL_PIECE_MM2]
     if small:
         notes.append(
-            f"warning: {len(small)} piece{'s' * (len(small) > 1)} smaller than "
-            f"{SMALL_PIECE_MM2:g} mm2, hard to handle: {_ids(small)}; merge or enlarge their areas"
+            (
+                "warning",
+                f"{len(small)} piece{'s' * (len(small) > 1)} smaller than "
+                f"{SMALL_PIECE_MM2:g} mm2, hard to handle: {_ids(small)}; merge or enlarge their areas",
+            )
         )
     bare = [p.id for p in result.pieces if p.label_xy is None]
     if bare:
         notes.append(
-            f"note: {len(bare)} of {len(result.pieces)} pieces get no engraved number, because no "
-            f"layer above would hide it from the visitor's fingers: {_ids(bare)}; the assembly "
-            "guide shows where each goes"
+            (
+                "note",
+                f"{len(bare)} of {len(result.pieces)} pieces get no engraved number, because no "
+                f"layer above would hide it from the visitor's fingers: {_ids(bare)}; the assembly "
+                "guide shows where each goes",
+            )
         )
     return notes
 
@@ -542,7 +552,7 @@ def _nest_pieces(data: dict) -> list:
     ]
 
 
-def nest(job: Job) -> list[str]:
+def nest(job: Job) -> list[tuple[str, str]]:
     from tactilemake.stages.nesting import nest_pieces
 
     data = read_pieces(job.input_dir("layers"))
@@ -585,9 +595,12 @@ def nest(job: Job) -> list[str]:
     if not result.oversized:
         return []
     return [
-        f"warning: {_ids(list(result.oversized))} fit{'s' * (len(result.oversized) == 1)} no "
-        f"{p['sheet_width_mm']:g} x {p['sheet_height_mm']:g} mm sheet and got a sheet of "
-        "its own; cut them from larger stock or split their areas"
+        (
+            "warning",
+            f"{_ids(list(result.oversized))} fit{'s' * (len(result.oversized) == 1)} no "
+            f"{p['sheet_width_mm']:g} x {p['sheet_height_mm']:g} mm sheet and got a sheet of "
+            "its own; cut them from larger stock or split their areas",
+        )
     ]
 
 

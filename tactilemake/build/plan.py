@@ -132,9 +132,7 @@ def run_job(job: Job) -> Any:
     if written:
         values["written"] = written
     if warnings:
-        values["warnings"] = [
-            f"{w.split(': ', 1)[0]}: {job.spec_file}: {w.split(': ', 1)[1]}" for w in warnings
-        ]
+        values["warnings"] = [f"{kind}: {job.spec_file}: {text}" for kind, text in warnings]
     return values or None
 
 
