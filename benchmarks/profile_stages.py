@@ -4,7 +4,7 @@
                                         [--source DIR]
 
 Plans the synthetic spec with tactilemake's own planner and calls every task's action directly
-(``tactilemake.build.plan.run_job``), in order, without doit, each under its own cProfile. So
+(``tactilemake.engine.plan.run_job``), in order, without doit, each under its own cProfile. So
 the stage functions (``tactilemake/stages/*.py``) run on the synthetic inputs together with
 the I/O around them (reading the PNG, writing ``labels.npy``, ``layers.json``, the SVGs).
 
@@ -68,13 +68,14 @@ WALL_FUNCTIONS = (
     "tactilemake.io.sheets:sheet_svg",
     "tactilemake.io.sheets:sheet_dxf",
     "tactilemake.stages.assembly:plan_assembly",
-    "tactilemake.io.guide:_place_labels",
+    "tactilemake.stages.cutorder:sheet_paths",
+    "tactilemake.io.guide_layout:place_labels",
     "tactilemake.io.guide:guide_page_svg",
-    "tactilemake.io.guide:guide_pdf",
-    "tactilemake.build.actions:write_json",
-    "tactilemake.build.actions:write_npy",
-    "tactilemake.build.actions:read_npy",
-    "tactilemake.build.actions:_ring",
+    "tactilemake.io.pdf:pages_pdf",
+    "tactilemake.core.files:write_json",
+    "tactilemake.core.files:write_npy",
+    "tactilemake.core.files:read_npy",
+    "tactilemake.core.artifacts:_ring",
     "skimage.measure:find_contours",
     "skimage.measure:approximate_polygon",
     "scipy.ndimage:label",
@@ -173,9 +174,9 @@ def main(argv: list[str] | None = None) -> int:
         totals = _install_timers(WALL_FUNCTIONS)
 
     import tactilemake
-    from tactilemake.build.plan import plan_spec, run_job
+    from tactilemake.engine.plan import plan_spec, run_job
+    from tactilemake.engine.project import load_one as load_spec
     from tactilemake.recipes import load_recipes
-    from tactilemake.spec.load import load_spec
 
     tmp = None
     if args.project is None:

@@ -49,7 +49,9 @@ def bsds_spec(root: Path) -> None:
     shutil.copy(BSDS, root / "specs" / BSDS.name)
     points, _, _ = t.seeds()
     areas = "".join(
-        f"  {n}: {{seed: [{x}, {y}], min_layer: {t.FLOORS[n]}}}\n" if n in t.FLOORS else f"  {n}: [{x}, {y}]\n"
+        f"  {n}: {{seed: [{x}, {y}], min_layer: {t.FLOORS[n]}}}\n"
+        if n in t.FLOORS
+        else f"  {n}: [{x}, {y}]\n"
         for n, (x, y) in points.items()
     )
     depth = "".join(f'  - "{d}"\n' for d in t.DEPTH)
@@ -127,7 +129,9 @@ def main() -> int:
         build(source_of(rev, work / label / "src"), root)
         trees.append(outputs(root))
     a, b = trees
-    differ = sorted(set(a) ^ set(b)) + [k for k in sorted(set(a) & set(b)) if normalised(a[k]) != normalised(b[k])]
+    differ = sorted(set(a) ^ set(b)) + [
+        k for k in sorted(set(a) & set(b)) if normalised(a[k]) != normalised(b[k])
+    ]
     specs = sorted({k.split("/")[0] for k in a})
     print(f"{len(a)} files of {len(specs)} specs ({', '.join(specs)}) compared; {len(differ)} differ")
     for name in differ:

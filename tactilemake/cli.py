@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from tactilemake import __version__
-from tactilemake.errors import SpecError, TactileError
+from tactilemake.core.errors import TactileError
 
 DEFAULT_TARGET = "specs"
 
@@ -49,55 +49,6 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _spec_paths(project: Path, targets: list[str]) -> list[Path]:
-    found: list[Path] = []
-    for target in targets or [DEFAULT_TARGET]:
-        path = Path(target)
-        # Like make -C and git -C: relative targets are relative to the project directory.
-        path = path if path.is_absolute() else project / path
-        if path.is_dir():
-            # The specs directly in the folder: its subfolders hold their drawings.
-            found.extend(sorted(p for p in path.iterdir() if p.suffix in (".yaml", ".yml") and p.is_file()))
-        elif path.is_file():
-            found.append(path)
-        else:
-            raise SpecError(target, [(None, "", "no such spec file or folder")])
-    unique = list(dict.fromkeys(p.resolve() for p in found))
-    if not unique:
-        raise SpecError(" ".join(targets or [DEFAULT_TARGET]), [(None, "", "no *.yaml specs found")])
-    return unique
-
-
-def _load(project: Path, targets: list[str]):
-    from tactilemake.recipes import load_recipes
-    from tactilemake.spec.load import load_spec
-
-    recipes = load_recipes(project)
-    specs, errors = [], []
-    for path in _spec_paths(project, targets):
-        try:
-            specs.append(load_spec(path, project, recipes))
-        except SpecError as exc:
-            errors.append(str(exc))
-    by_name: dict[str, str] = {}
-    for spec in specs:
-        if spec.name in by_name:
-            errors.append(
-                f"{spec.shown}: name: spec name {spec.name!r} is used by {by_name[spec.name]} too; "
-                "names must be unique (they name the out/ folder)"
-            )
-        by_name.setdefault(spec.name, spec.shown)
-    if errors:
-        raise TactileError("\n".join(errors))
-    return specs, recipes
-
-
-def _plan(specs, recipes):
-    from tactilemake.build.plan import plan_spec
-
-    return [t for spec in specs for t in plan_spec(spec, recipes)]
-
-
 def _report(report, as_json: bool) -> int:
     if as_json:
         print(json.dumps(report.as_json()))
@@ -106,64 +57,37 @@ def _report(report, as_json: bool) -> int:
 
 
 def cmd_build(args, project: Path) -> int:
-    from tactilemake.build import stamp
-    from tactilemake.build.report import BuildReport
+    from tactilemake import api
 
-    spec_paths = _spec_paths(project, args.targets)
-    done = stamp.still_built(project, spec_paths)
-    if done is not None:  # nothing changed since the last complete build
-        return _report(BuildReport.all_up_to_date(done), args.json)
-
-    from tactilemake.build import paths
-    from tactilemake.build.runner import remove_unplanned, run_tasks, written_files
-
-    # Signatures of the inputs first: an edit saved during the build must not count as built.
-    before = stamp.snapshot(project, spec_paths, [])
-    specs, recipes = _load(project, args.targets)
-    tasks = _plan(specs, recipes)
-    files = [f for t in tasks for f in t.file_dep if not f.startswith(str(paths.out_root(project)))]
-    before.update({f: sig for f, sig in stamp.snapshot(project, [], files).items() if f not in before})
-    remove_unplanned(project, [s.name for s in specs], tasks)
-    report = run_tasks(tasks, project, jobs=max(1, args.jobs), stream=sys.stderr if args.json else sys.stdout)
-    if report.ok:
-        # doit's own state too: if it is damaged or reset, the next build goes through doit.
-        after = [str(paths.state_file(project))]
-        stamp.record(project, spec_paths, before, after, written_files(tasks), [t.name for t in tasks])
+    report = api.build(project, args.targets, jobs=args.jobs, stream=sys.stderr if args.json else sys.stdout)
     return _report(report, args.json)
 
 
 def cmd_validate(args, project: Path) -> int:
-    from tactilemake.spec.inputs import check_inputs
+    from tactilemake import api
 
-    specs, _ = _load(project, args.targets)
-    errors = []
-    for spec in specs:
-        try:
-            check_inputs(spec)
-        except SpecError as exc:
-            errors.append(str(exc))
-    if errors:
-        raise TactileError("\n".join(errors))
+    specs = api.validate(project, args.targets)
     print(f"{len(specs)} spec{'s' * (len(specs) != 1)} valid")
     return 0
 
 
 def cmd_list(args, project: Path) -> int:
-    from tactilemake.build import paths
+    from tactilemake import api
+    from tactilemake.engine import paths
 
-    specs, _ = _load(project, args.targets)
+    specs, _ = api.load(project, args.targets)
     for spec in specs:
-        m = spec.model
-        print(f"{spec.name}  ({spec.shown})  {m.title}")
-        for out in m.outputs:
+        print(f"{spec.name}  ({spec.shown})  {spec.model.title}")
+        for out in spec.outputs:
             folder = paths.output_dir(project, spec.name, out.folder).relative_to(project)
             print(f"  {out.kind:<24} -> {folder}/")
     return 0
 
 
 def cmd_graph(args, project: Path) -> int:
-    specs, recipes = _load(project, args.targets)
-    for task in _plan(specs, recipes):
+    from tactilemake import api
+
+    for task in api.plan(*api.load(project, args.targets)):
         after = ", ".join(task.upstream) or "-"
         print(f"{task.name}  <- {after}")
         for target in task.targets:
@@ -172,19 +96,10 @@ def cmd_graph(args, project: Path) -> int:
 
 
 def cmd_clean(args, project: Path) -> int:
-    import shutil
+    from tactilemake import api
 
-    from tactilemake.build import paths, stamp
-    from tactilemake.build.runner import forget
-
-    specs, recipes = _load(project, args.targets)
-    forget(_plan(specs, recipes), project)
-    stamp.forget(project)
-    for spec in specs:
-        folder = paths.spec_dir(project, spec.name)
-        if folder.exists():
-            shutil.rmtree(folder)
-            print(f"removed {folder.relative_to(project)}/")
+    for folder in api.clean(project, args.targets):
+        print(f"removed {folder.relative_to(project)}/")
     return 0
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -10,6 +11,10 @@ import numpy as np
 import pytest
 
 from tactilemake.cli import main
+from tactilemake.core.files import NO_FSYNC_ENV
+
+# Nothing a test writes has to outlive a power cut: skip fsync (tests/core/test_files.py checks it).
+os.environ[NO_FSYNC_ENV] = "1"
 
 #: The tiny project's spec. Line numbers matter: error tests quote them.
 SPEC = """\
@@ -82,7 +87,7 @@ def colour_canvas(rows: int, cols: int) -> np.ndarray:
 
 def states(*text: str) -> np.ndarray:
     """Pixel states from strings: '.' flat, '#' border, 'c' bend interior, 'r' bend border."""
-    from tactilemake.io.edges import BEND, BEND_BORDER, BORDER, FLAT
+    from tactilemake.core.pixels import BEND, BEND_BORDER, BORDER, FLAT
 
     code = {".": FLAT, "#": BORDER, "c": BEND, "r": BEND_BORDER}
     return np.array([[code[ch] for ch in line] for line in text], dtype=np.uint8)

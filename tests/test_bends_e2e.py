@@ -142,7 +142,7 @@ def test_verify_figures_and_gluing_order(built):
 
 
 def test_relief_follows_the_bend_settings(built):
-    relief = np.load(cache(built, "relief", "relief.npy"))
+    relief = np.load(cache(built, "relief", "surface.npy"))
     cols = np.arange(30, 57)  # the bend with its red seams; seam pixels at cols 29 and 57
     f0, f2 = cols - 29.0, 57.0 - cols
     # ramp, t = 2, away from the cuff (row 5): h = 2 f0^2 / (f0^2 + f2^2).

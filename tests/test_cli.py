@@ -13,11 +13,11 @@ from conftest import SPEC, TASKS, make_project, tiny_edges, write_edges
 
 from tactilemake import cli as cli_module
 from tactilemake.recipes import load_recipes
-from tactilemake.spec.model import Area
+from tactilemake.speclang.areas import Area
 
 TOP_KEYS = "areas, artist, depth, name, outputs, pixel_mm, source, title, width_mm, year"
 LDD = load_recipes().recipes["layered-depth-diagram"]
-OUTPUT_KEYS = ", ".join(sorted({"kind", "name", *LDD.defaults()}))
+OUTPUT_KEYS = ", ".join(sorted({"kind", "name", *LDD.parameter_names()}))
 AREA_KEYS = ", ".join(sorted(Area.model_fields))
 HINT = "write 'a > b', 'a >2 b', 'a <1 b' or 'a = b'"
 
@@ -423,8 +423,8 @@ def test_graph(cli, project):
 
     What the plan holds is tested in tests/build/test_plan.py; here how it is printed.
     """
-    from tactilemake.build.plan import plan_spec
-    from tactilemake.spec.load import load_spec
+    from tactilemake.engine.plan import plan_spec
+    from tactilemake.engine.project import load_one as load_spec
 
     recipes = load_recipes(project.root)
     tasks = plan_spec(load_spec(project.spec, project.root, recipes), recipes)

@@ -6,9 +6,9 @@ import re
 import shutil
 from pathlib import Path
 
+from tactilemake.engine.project import input_problems
+from tactilemake.engine.project import load_one as load_spec
 from tactilemake.recipes import load_recipes
-from tactilemake.spec.inputs import check_inputs
-from tactilemake.spec.load import load_spec
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -19,8 +19,9 @@ def test_the_complete_example_in_spec_md_is_valid(tmp_path):
     shutil.copytree(ROOT / "specs" / "madonna", tmp_path / "specs" / "madonna")
     path = tmp_path / "specs" / "example.yaml"
     path.write_text(example, encoding="utf-8")
-    spec = load_spec(path, tmp_path, load_recipes(tmp_path))
-    check_inputs(spec)  # every seed names an area of its own in the shipped drawing
+    recipes = load_recipes(tmp_path)
+    spec = load_spec(path, tmp_path, recipes)
+    assert input_problems(spec, recipes) == []  # every seed names an area of its own in the drawing
     assert spec.name == "madonna"
-    assert spec.model.outputs[0].params()["layer_mm"] == 1.5
+    assert spec.outputs[0].params["manifest"].layer_mm == 1.5
     assert spec.model.areas["stream"].bend.planar is True

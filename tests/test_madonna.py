@@ -79,7 +79,7 @@ def test_restacking_reproduces_the_solved_relief(built):
     assert verify["bend_max_error_layers"] <= 1
     assert verify["max_gap_layers"] < 1
     assert verify["max_overlap_layers"] <= 1e-4
-    relief = np.load(cache(built, "relief", "relief.npy"))
+    relief = np.load(cache(built, "relief", "surface.npy"))
     labels = np.load(cache(built, "areas", "labels.npy")).astype(np.int32)
     table = json.loads(cache(built, "areas", "areas.json").read_text())
     assert relief.shape == labels.shape == tuple(table["shape"])
@@ -116,7 +116,7 @@ def test_pieces_stacked_from_their_outlines_give_back_the_relief(built):
     """
     from scipy import ndimage
 
-    relief = np.load(cache(built, "relief", "relief.npy")).astype(np.float64)
+    relief = np.load(cache(built, "relief", "surface.npy")).astype(np.float64)
     labels = np.load(cache(built, "areas", "labels.npy")).astype(np.int32)
     data = json.loads(cache(built, "layers", "layers.json").read_text())
     pixel_mm = json.loads(cache(built, "areas", "areas.json").read_text())["pixel_mm"]

@@ -142,7 +142,7 @@ def test_restacking_reproduces_the_solved_height_map(built):
 def test_the_relief_bends_from_layer_0_to_layer_2(built):
     project, groups, expected = built
     cache = project.root / "out" / "t" / ".build"
-    relief = np.load(cache / "relief" / "relief.npy")
+    relief = np.load(cache / "relief" / "surface.npy")
     labels = np.load(cache / "areas" / "labels.npy").astype(np.int32)
     names = [a["name"] for a in json.loads((cache / "areas" / "areas.json").read_text())["labels"]]
     assert relief.shape == labels.shape == (321, 481)

@@ -22,13 +22,9 @@ from pathlib import Path
 
 import numpy as np
 
-from tactilemake.constants import MAX_IMAGE_PIXELS, MM_PER_INCH, SVG_PX_PER_INCH
-from tactilemake.errors import InputError
-
-FIELD = "source.edges"
-
-
-FLAT, BORDER, BEND, BEND_BORDER = 0, 1, 2, 3
+from tactilemake.core.constants import MAX_IMAGE_PIXELS, MM_PER_INCH, SVG_PX_PER_INCH
+from tactilemake.core.errors import DrawingProblem, ScaleProblem
+from tactilemake.core.pixels import BEND, BEND_BORDER, BORDER, FLAT
 
 
 @dataclass(frozen=True)
@@ -74,8 +70,8 @@ _OFF_CODE = np.array([(c >> 2 & 1, c >> 1 & 1, c & 1) not in _CODES for c in ran
 
 def _check_size(rows: int, cols: int, shown: str, fix: str) -> None:
     if rows * cols > MAX_IMAGE_PIXELS:
-        raise InputError(
-            FIELD, f"{shown} is {cols} x {rows} pixels, over the limit of {MAX_IMAGE_PIXELS:,} pixels; {fix}"
+        raise DrawingProblem(
+            f"{shown} is {cols} x {rows} pixels, over the limit of {MAX_IMAGE_PIXELS:,} pixels; {fix}"
         )
 
 
@@ -87,7 +83,7 @@ def png_size(path: Path, shown: str) -> tuple[int, int]:
         with Image.open(path) as im:
             cols, rows = im.size
     except (UnidentifiedImageError, OSError):
-        raise InputError(FIELD, f"{shown} is not a readable image; save it as PNG") from None
+        raise DrawingProblem(f"{shown} is not a readable image; save it as PNG") from None
     _check_size(rows, cols, shown, "scale the image down")
     return rows, cols
 
@@ -109,15 +105,14 @@ def read_png_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
             else:
                 state = classify_rgb(np.asarray(im.convert("RGB")))
     except OSError as exc:
-        raise InputError(FIELD, f"{shown} is not a readable image ({exc}); save it again as PNG") from None
+        raise DrawingProblem(f"{shown} is not a readable image ({exc}); save it again as PNG") from None
     finally:
         Image.MAX_IMAGE_PIXELS = limit
     if pixel_mm is None:
         assert width_mm is not None
         pixel_mm = width_mm / cols
     elif width_mm is not None and abs(width_mm - pixel_mm * cols) > 0.01 * width_mm:
-        raise InputError(
-            "width_mm",
+        raise ScaleProblem(
             f"width_mm {width_mm:g} disagrees with pixel_mm {pixel_mm:g} x {cols} pixels = "
             f"{pixel_mm * cols:g} mm; give only one of them",
         )
@@ -196,12 +191,10 @@ def read_svg_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
     try:
         svg = se.SVG.parse(str(path), reify=True, ppi=SVG_PX_PER_INCH)
     except Exception as exc:  # svgelements raises many kinds on bad XML
-        raise InputError(FIELD, f"{shown} is not a readable SVG ({exc.__class__.__name__}: {exc})") from None
+        raise DrawingProblem(f"{shown} is not a readable SVG ({exc.__class__.__name__}: {exc})") from None
     doc_w, doc_h = float(svg.width), float(svg.height)  # document size in CSS px
     if not (doc_w > 0 and doc_h > 0):
-        raise InputError(
-            FIELD, f"{shown} has no width and height; give the <svg> a width, height and viewBox"
-        )
+        raise DrawingProblem(f"{shown} has no width and height; give the <svg> a width, height and viewBox")
     own_mm = doc_w * MM_PER_INCH / SVG_PX_PER_INCH
     width_mm = width_mm or own_mm
     pixel_mm = pixel_mm or 0.2
@@ -231,8 +224,7 @@ def read_svg_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
     # (viewBox scale and the centring of preserveAspectRatio).
     m = se.Matrix(svg.viewbox_transform) if svg.viewbox is not None else se.Matrix()
     if abs(m.b) > 1e-12 or abs(m.c) > 1e-12 or abs(abs(m.a) - abs(m.d)) > 1e-9 * abs(m.a):
-        raise InputError(
-            FIELD,
+        raise DrawingProblem(
             f"{shown}: its viewBox is stretched unevenly; give the <svg> width and "
             "height in the proportions of its viewBox",
         )

@@ -6,7 +6,7 @@ Inkscape reads the ``inkscape:groupmode`` layers; LightBurn maps colours to its 
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from xml.sax.saxutils import escape, quoteattr
 
 import numpy as np
@@ -30,39 +30,72 @@ def polyline_d(points: Sequence[tuple[float, float]]) -> str:
     return "M" + " ".join(f"{_num(x)},{_num(y)}" for x, y in points)
 
 
-def document(
+NAMESPACES = {
+    "inkscape": "http://www.inkscape.org/namespaces/inkscape",
+    "tm": "https://tactilemake.org/ns/1",
+}
+
+
+def svg_document(
+    *,
+    width: str,
+    height: str,
+    title: str,
+    metadata: Mapping[str, str],
+    body: Iterable[str],
+    namespaces: Sequence[str] = ("tm",),
+    root_attrs: str = "",
+) -> str:
+    """A complete SVG at true millimetre scale: the one skeleton every SVG writer fills.
+
+    ``width`` and ``height`` are the page size in mm, as formatted numbers (the viewBox is
+    the same numbers, so user units are mm); ``metadata`` goes into a ``tm:build`` element;
+    ``body`` holds the elements, one per line.
+    """
+    ns = "".join(f' xmlns:{k}="{NAMESPACES[k]}"' for k in namespaces)
+    meta = " ".join(f"{k}={quoteattr(v)}" for k, v in metadata.items())
+    return "\n".join(
+        [
+            '<?xml version="1.0" encoding="UTF-8"?>',
+            f'<svg xmlns="http://www.w3.org/2000/svg"{ns} '
+            f'width="{width}mm" height="{height}mm" viewBox="0 0 {width} {height}"{root_attrs}>',
+            f"<title>{escape(title)}</title>",
+            f"<metadata><tm:build {meta}/></metadata>",
+            *body,
+            "</svg>",
+            "",
+        ]
+    )
+
+
+def laser_document(
     *,
     width_mm: float,
     height_mm: float,
     title: str,
-    metadata: dict[str, str],
+    metadata: Mapping[str, str],
     cuts: Iterable[str],
     engravings: Iterable[str],
     cut_stroke_mm: float,
     engrave_stroke_mm: float,
 ) -> str:
-    """A complete SVG: ``cuts`` and ``engravings`` are path data strings, in cutting order."""
-    meta = " ".join(f"{k}={quoteattr(v)}" for k, v in metadata.items())
-    out = [
-        '<?xml version="1.0" encoding="UTF-8"?>',
-        f'<svg xmlns="http://www.w3.org/2000/svg" '
-        f'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" '
-        f'xmlns:tm="https://tactilemake.org/ns/1" '
-        f'width="{_num(width_mm)}mm" height="{_num(height_mm)}mm" '
-        f'viewBox="0 0 {_num(width_mm)} {_num(height_mm)}">',
-        f"<title>{escape(title)}</title>",
-        f"<metadata><tm:build {meta}/></metadata>",
-        # Engrave first: a piece must not move between its engraving and its cut.
-        f'<g id="engrave" inkscape:groupmode="layer" inkscape:label="engrave" fill="none" '
-        f'stroke="{ENGRAVE}" stroke-width="{_num(engrave_stroke_mm)}" '
-        f'stroke-linecap="round" stroke-linejoin="round">',
-        *(f'<path d="{d}"/>' for d in engravings),
-        "</g>",
-        f'<g id="cut" inkscape:groupmode="layer" inkscape:label="cut" fill="none" '
-        f'stroke="{CUT}" stroke-width="{_num(cut_stroke_mm)}">',
-        *(f'<path d="{d}"/>' for d in cuts),
-        "</g>",
-        "</svg>",
-        "",
-    ]
-    return "\n".join(out)
+    """An SVG for the laser: ``cuts`` and ``engravings`` are path data strings, in cutting order."""
+    return svg_document(
+        width=_num(width_mm),
+        height=_num(height_mm),
+        title=title,
+        metadata=metadata,
+        namespaces=("inkscape", "tm"),
+        body=[
+            # Engrave first: a piece must not move between its engraving and its cut.
+            f'<g id="engrave" inkscape:groupmode="layer" inkscape:label="engrave" fill="none" '
+            f'stroke="{ENGRAVE}" stroke-width="{_num(engrave_stroke_mm)}" '
+            f'stroke-linecap="round" stroke-linejoin="round">',
+            *(f'<path d="{d}"/>' for d in engravings),
+            "</g>",
+            f'<g id="cut" inkscape:groupmode="layer" inkscape:label="cut" fill="none" '
+            f'stroke="{CUT}" stroke-width="{_num(cut_stroke_mm)}">',
+            *(f'<path d="{d}"/>' for d in cuts),
+            "</g>",
+        ],
+    )

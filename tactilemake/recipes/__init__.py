@@ -1,22 +1,28 @@
-"""Recipes: declarative YAML naming the stages of one output kind and their defaults.
+"""Recipes: declarative YAML naming the stages of one output kind and their parameter values.
 
-The standard recipes ship beside this file; a project's own ``recipes/`` folder
-adds recipes or overrides standard ones of the same name. A recipe names
-registered stages only: no code is loaded from a recipe.
+The standard recipes ship beside this file; a project's own ``recipes/`` folder adds recipes
+or overrides standard ones of the same name. A recipe names registered stages only: no code is
+loaded from a recipe. A spec's output overrides a parameter as ``stage.param``, by a bare name
+that one stage of the recipe has, or by one of the recipe's ``aliases``, which set a parameter
+of several stages at once (``cut_stroke_mm: [sheets.cut_stroke_mm, layer-svgs.cut_stroke_mm]``).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
-from typing import Literal
+from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from tactilemake.errors import SpecError
-from tactilemake.spec.yamlfile import format_loc, read_yaml
-
-Scalar = bool | int | float | str
+from tactilemake.core.errors import SpecError
+from tactilemake.speclang.load import Language
+from tactilemake.speclang.model import Output, OutputBase
+from tactilemake.speclang.problems import Problem, pydantic_problems, unknown_key
+from tactilemake.speclang.sources import KINDS
+from tactilemake.speclang.yamlfile import Loc, YamlDoc, format_loc, read_yaml
+from tactilemake.tasks.catalog import catalog, spec_fields
 
 
 class _Frozen(BaseModel):
@@ -24,10 +30,10 @@ class _Frozen(BaseModel):
 
 
 class Step(_Frozen):
-    """One stage of a recipe with its parameter defaults."""
+    """One stage of a recipe with its parameter values."""
 
     stage: str
-    params: dict[str, Scalar] = Field(default_factory=dict)
+    params: dict[str, Any] = Field(default_factory=dict)
     format: str | None = None
 
 
@@ -36,124 +42,109 @@ class Recipe(_Frozen):
 
     name: str = Field(pattern=r"^[a-z][a-z0-9-]*$")
     description: str
-    source: Literal["edges"]
+    #: The source kinds it accepts (``source:`` names one).
+    sources: tuple[str, ...] = ()
+    source: str | None = None
+    aliases: dict[str, tuple[str, ...]] = Field(default_factory=dict)
     stages: tuple[Step, ...] = Field(min_length=1)
 
-    def defaults(self) -> dict[str, Scalar]:
-        """Every parameter of the recipe with its default (one value per name)."""
-        out: dict[str, Scalar] = {}
-        for step in self.stages:
-            out.update(step.params)
-        return out
+    @property
+    def accepts(self) -> tuple[str, ...]:
+        return self.sources or ((self.source,) if self.source else ())
+
+    def step(self, stage: str) -> Step | None:
+        return next((s for s in self.stages if s.stage == stage), None)
+
+    def targets(self, name: str) -> list[tuple[str, str]]:
+        """(stage, parameter) pairs a bare name or an alias sets."""
+        if name in self.aliases:
+            return [tuple(t.split(".", 1)) for t in self.aliases[name]]  # type: ignore[misc]
+        stages = catalog()
+        return [(s.stage, name) for s in self.stages if name in stages[s.stage].Params.model_fields]
+
+    def parameter_names(self) -> list[str]:
+        """The names a spec can override without naming a stage: aliases and unambiguous names."""
+        stages = catalog()
+        names = {p for s in self.stages for p in stages[s.stage].Params.model_fields}
+        return sorted({n for n in names if len(self.targets(n)) == 1} | set(self.aliases))
 
 
-@dataclass(frozen=True, eq=False)  # hashed by identity: specs cache their model per set
+@dataclass(frozen=True, eq=False)  # hashed by identity
 class RecipeSet:
     """The recipes in force for one project, by name, and the file each came from."""
 
     recipes: dict[str, Recipe]
     files: dict[str, str]
 
+    @cached_property
+    def language(self) -> Language:
+        """What specs may say under these recipes."""
+        return Language(fields=spec_fields(), outputs=tuple(self.recipes))
+
 
 STANDARD_DIR = Path(__file__).parent
 
 
-def _check(recipe: Recipe, shown: str, lines) -> None:
-    """Cross-check a recipe against the stage registry."""
-    from tactilemake.build.registry import STAGES, param_problem
+def _check(recipe: Recipe, doc: YamlDoc) -> list[Problem]:
+    """Cross-check a recipe against the stage catalog."""
+    stages = catalog()
+    problems: list[Problem] = []
 
-    problems = []
-    seen: set[str] = set()
-    types: dict[str, type] = {}
-    for i, step in enumerate(recipe.stages):
-        loc = ("stages", i)
-        info = STAGES.get(step.stage)
-        if info is None:
-            known = ", ".join(sorted(STAGES))
-            problems.append(
-                (
-                    lines((*loc, "stage")),
-                    format_loc((*loc, "stage")),
-                    f"unknown stage {step.stage!r} (known: {known})",
-                )
+    def add(loc: Loc, message: str) -> None:
+        problems.append((doc.line(loc), format_loc(loc), message))
+
+    for kind in recipe.accepts:
+        if kind not in KINDS:
+            add(
+                ("sources",) if recipe.sources else ("source",),
+                f"unknown source kind {kind!r} (known: {', '.join(KINDS)})",
             )
+    made: set[type] = set()
+    seen: set[str] = set()
+    for i, step in enumerate(recipe.stages):
+        loc: Loc = ("stages", i)
+        info = stages.get(step.stage)
+        if info is None:
+            add((*loc, "stage"), f"unknown stage {step.stage!r} (known: {', '.join(sorted(stages))})")
             continue
         if step.stage in seen:
-            problems.append((lines(loc), format_loc(loc), f"stage {step.stage!r} appears twice"))
+            add(loc, f"stage {step.stage!r} appears twice")
         seen.add(step.stage)
-        for up in info.reads:
-            if up not in seen:
-                problems.append(
-                    (
-                        lines(loc),
-                        format_loc(loc),
-                        f"stage {step.stage!r} reads {up!r}, which must come before it",
-                    )
+        for kind in info.READS:
+            if not any(issubclass(m, kind) for m in made):
+                add(
+                    loc,
+                    f"stage {step.stage!r} reads {kind.name} ({kind.__name__}), "
+                    "which no stage before it makes",
                 )
-        for key, value in step.params.items():
-            ploc = (*loc, "params", key)
-            want = info.params.get(key)
-            if want is None:
-                allowed = ", ".join(sorted(info.params)) or "none"
-                problems.append(
-                    (
-                        lines(ploc),
-                        format_loc(ploc),
-                        f"stage {step.stage!r} has no parameter {key!r} (its parameters: {allowed})",
-                    )
-                )
-            elif not _fits(value, want):
-                problems.append((lines(ploc), format_loc(ploc), f"expected {want.__name__}, got {value!r}"))
-            elif param_problem(key, value):
-                problems.append((lines(ploc), format_loc(ploc), param_problem(key, value)))
-            elif key in types and types[key] is not want:
-                problems.append(
-                    (lines(ploc), format_loc(ploc), f"parameter {key!r} has another type in an earlier stage")
-                )
-            types[key] = want
-        missing = sorted(set(info.params) - set(step.params))
-        if missing:
-            problems.append(
-                (
-                    lines(loc),
-                    format_loc(loc),
-                    f"stage {step.stage!r} needs defaults for: {', '.join(missing)}",
-                )
+        if info.MAKES is not None:
+            made.add(info.MAKES)
+        try:
+            info.Params.model_validate(step.params)
+        except ValidationError as exc:
+            allowed = sorted(info.Params.model_fields)
+            for line, where, message in pydantic_problems(exc, doc, prefix=(*loc, "params")):
+                if message.startswith("unknown key"):
+                    key = where.rsplit(".", 1)[-1]
+                    known = ", ".join(allowed) or "none"
+                    message = f"stage {step.stage!r} has no parameter {key!r} (its parameters: {known})"
+                problems.append((line, where, message))
+        if step.format is not None and step.format not in info.FORMATS:
+            add(
+                (*loc, "format"),
+                f"stage {step.stage!r} cannot write {step.format!r} "
+                f"(it writes: {', '.join(info.FORMATS) or 'none'})",
             )
-        if step.format is not None and step.format not in info.formats:
-            floc = (*loc, "format")
-            allowed = ", ".join(info.formats) or "none"
-            problems.append(
-                (
-                    lines(floc),
-                    format_loc(floc),
-                    f"stage {step.stage!r} cannot write {step.format!r} (it writes: {allowed})",
+    for alias, targets in recipe.aliases.items():
+        for t in targets:
+            stage, _, param = t.partition(".")
+            step = recipe.step(stage)
+            if step is None or param not in stages[stage].Params.model_fields:
+                add(
+                    ("aliases", alias),
+                    f"alias {alias!r} names {t!r}, which is no parameter of a stage of this recipe",
                 )
-            )
-    defaults: dict[str, Scalar] = {}
-    for i, step in enumerate(recipe.stages):
-        for key, value in step.params.items():
-            if key in defaults and defaults[key] != value:
-                ploc = ("stages", i, "params", key)
-                problems.append(
-                    (
-                        lines(ploc),
-                        format_loc(ploc),
-                        f"default {value!r} differs from {defaults[key]!r} given earlier; "
-                        "a parameter has one default per recipe",
-                    )
-                )
-            defaults[key] = value
-    if problems:
-        raise SpecError(shown, problems)
-
-
-def _fits(value: Scalar, want: type) -> bool:
-    if want is float:
-        return isinstance(value, int | float) and not isinstance(value, bool)
-    if want is int:
-        return isinstance(value, int) and not isinstance(value, bool)
-    return isinstance(value, want)
+    return problems
 
 
 def load_recipe(path: Path, shown: str) -> Recipe:
@@ -162,9 +153,7 @@ def load_recipe(path: Path, shown: str) -> Recipe:
     try:
         recipe = Recipe.model_validate(doc.data)
     except ValidationError as exc:
-        from tactilemake.spec.load import pydantic_problems
-
-        raise SpecError(shown, pydantic_problems(exc, doc)) from None
+        raise SpecError(shown, pydantic_problems(exc, doc, Recipe)) from None
     if recipe.name != path.stem:
         raise SpecError(
             shown,
@@ -176,7 +165,9 @@ def load_recipe(path: Path, shown: str) -> Recipe:
                 )
             ],
         )
-    _check(recipe, shown, doc.line)
+    problems = _check(recipe, doc)
+    if problems:
+        raise SpecError(shown, problems)
     return recipe
 
 
@@ -196,3 +187,60 @@ def load_recipes(project_dir: Path | None = None) -> RecipeSet:
             recipes[recipe.name] = recipe
             files[recipe.name] = shown
     return RecipeSet(recipes, files)
+
+
+def resolve_output(recipe: Recipe, output: OutputBase, index: int, doc_line) -> tuple[Output, list[Problem]]:
+    """The parameters of every stage of ``recipe`` for one output of a spec, and the problems.
+
+    ``doc_line(loc)`` gives the spec line of a location.
+    """
+    stages = catalog()
+    loc: Loc = ("outputs", index)
+    problems: list[Problem] = []
+    given: dict[tuple[str, str], tuple[str, Any]] = {}  # (stage, param) -> (spec key, value)
+    for key, value in output.overrides().items():
+        where = (*loc, key)
+        if "." in key:
+            stage, _, param = key.partition(".")
+            targets = [(stage, param)]
+            if recipe.step(stage) is None or param not in stages[stage].Params.model_fields:
+                targets = []
+        else:
+            targets = recipe.targets(key)
+        if len(targets) > 1 and key not in recipe.aliases:
+            choices = " or ".join(f"{s}.{p}" for s, p in targets)
+            problems.append(
+                (
+                    doc_line(where),
+                    format_loc(where),
+                    f"{key!r} is a parameter of several stages ({', '.join(s for s, _ in targets)}); "
+                    f"write {choices}",
+                )
+            )
+            continue
+        if not targets:
+            allowed = ["kind", "name", *recipe.parameter_names()]
+            problems.append((doc_line(where), format_loc(where), unknown_key(key, sorted(allowed))))
+            continue
+        for target in targets:
+            given[target] = (key, value)
+    params: dict[str, Any] = {}
+    overridden: dict[str, str] = {}
+    for step in recipe.stages:
+        mine = {p: kv for (s, p), kv in given.items() if s == step.stage}
+        values = {**step.params, **{p: v for p, (_, v) in mine.items()}}
+        try:
+            params[step.stage] = stages[step.stage].Params.model_validate(values)
+        except ValidationError as exc:
+            for err in exc.errors():
+                param = str(err["loc"][0]) if err["loc"] else ""
+                key = mine[param][0] if param in mine else param
+                where = (*loc, key, *err["loc"][1:])
+                message = err["msg"].removeprefix("Value error, ")
+                message = message[:1].lower() + message[1:]
+                if not err["type"].startswith("value_error"):
+                    message = f"{message} (got {err.get('input')!r})"
+                problems.append((doc_line(where), format_loc(where), message))
+        overridden.update({f"{step.stage}.{p}": k for p, (k, _) in mine.items()})
+    # An alias that fans out to several stages reports a bad value once.
+    return Output(output.kind, output.folder, params, overridden), list(dict.fromkeys(problems))

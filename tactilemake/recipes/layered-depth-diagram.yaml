@@ -4,6 +4,10 @@
 name: layered-depth-diagram
 description: Laser-cut layers glued into a tactile depth diagram
 source: edges
+# One name a spec can override that sets the parameter of several stages.
+aliases:
+  cut_stroke_mm: [sheets.cut_stroke_mm, layer-svgs.cut_stroke_mm]
+  engrave_stroke_mm: [sheets.engrave_stroke_mm, layer-svgs.engrave_stroke_mm]
 stages:
   - stage: areas
     params:

@@ -15,10 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tactilemake.errors import InputError
-from tactilemake.io.edges import BEND, BEND_BORDER, BORDER, FLAT
-
-FOUR = np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], dtype=bool)
+from tactilemake.core.errors import AreaProblem, DrawingProblem
+from tactilemake.core.pixels import BEND, BEND_BORDER, BORDER, FLAT, FOUR
 
 
 @dataclass(frozen=True)
@@ -84,7 +82,7 @@ def label_areas(
     ----------
     state : (H, W) bool or uint8 ndarray
         True on border pixels (a plain edge image), or pixel states FLAT, BORDER,
-        BEND, BEND_BORDER as from :mod:`tactilemake.io.edges`.
+        BEND, BEND_BORDER as in :mod:`tactilemake.core.pixels`.
     seeds : mapping of str to (row, col)
         One seed pixel per named area, in spec order.
     merge_below_px : int, optional
@@ -99,9 +97,9 @@ def label_areas(
 
     Raises
     ------
-    InputError
-        With field ``areas.<name>``: a seed outside the image, on a border pixel, or in
-        the same component as another seed.
+    AreaProblem
+        A seed outside the image, on a border pixel, or in the same component as another
+        seed.
     """
     from scipy import ndimage
 
@@ -116,7 +114,7 @@ def label_areas(
     for name, (r, c) in seeds.items():
         problem = seed_problem(state, comp, r, c, owner)
         if problem:
-            raise InputError(f"areas.{name}", problem)
+            raise AreaProblem(name, problem)
         owner[int(comp[r, c])] = name
     by_name = {v: k for k, v in owner.items()}
     names = tuple(seeds)
@@ -171,6 +169,6 @@ def fill_borders(labels: np.ndarray) -> np.ndarray:
     if not gaps.any():
         return labels
     if gaps.all():
-        raise InputError("source.edges", "the edge image has no area interiors (every pixel is a border)")
+        raise DrawingProblem("the edge image has no area interiors (every pixel is a border)")
     idx = ndimage.distance_transform_edt(gaps, return_distances=False, return_indices=True)
     return labels[idx[0], idx[1]]

@@ -14,7 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 
 #: Tolerance on heights (layers) when checking that pieces neither overlap nor float.
-EPS = 1e-4
+from tactilemake.core.constants import STACK_EPS as EPS
+
+__all__ = ["EPS", "Assembly", "plan_assembly"]
 
 
 @dataclass(frozen=True)

@@ -16,11 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tactilemake.errors import InputError
+from tactilemake.core.constants import MIN_CONTACT_MM
+from tactilemake.core.errors import AreaProblem, DrawingProblem, InputProblem
 
-#: Shortest contact (mm) between a bend and a flat area that makes them continuous: a stray
-#: pixel where a red line overshoots does not join them.
-MIN_CONTACT_MM = 2.0
+__all__ = ["MIN_CONTACT_MM", "BendSetting", "interpolate_bends"]
 #: Largest deviation (in layers) of a surrounding pixel from the fitted plane of a planar bend.
 PLANE_TOLERANCE = 0.5
 _SHIFTS = ((-1, 0), (1, 0), (0, -1), (0, 1))
@@ -80,9 +79,9 @@ def interpolate_bends(
 
     Raises
     ------
-    InputError
-        With field ``areas.<name>``: a bend with no flat neighbours, or a planar bend
-        whose surroundings fit no plane.
+    AreaProblem
+        Naming the first named area of the bend (DrawingProblem if none is named): a bend
+        with no flat neighbours, or a planar bend whose surroundings fit no plane.
     """
     from scipy import ndimage
 
@@ -106,7 +105,7 @@ def interpolate_bends(
         open_ = ~cut[rs, cs]
         members = np.flatnonzero(group == g)
         title = ", ".join(names[k - 1] if k - 1 < len(names) else f"unnamed-{k}" for k in members)
-        field = next((f"areas.{names[k - 1]}" for k in members if k - 1 < len(names)), "source.edges")
+        area = next((names[k - 1] for k in members if k - 1 < len(names)), None)
         # Surrounding flat pixels and the largest offset among the bend areas each one touches.
         offset = heights.astype(np.float64)[lab]
         touch = np.full(lab.shape, -np.inf)
@@ -118,8 +117,8 @@ def interpolate_bends(
             contact = np.bincount(lab[ext], minlength=len(heights))
             ext &= contact[lab] >= min_contact_px
         if not ext.any():
-            raise InputError(
-                field,
+            raise _problem(
+                area,
                 f"the bend of {title} touches no flat area directly; a bend bends between the flat areas "
                 "it meets without a black border (cyan against white, or across a red line)",
             )
@@ -127,7 +126,7 @@ def interpolate_bends(
         setting = settings.get(g, BendSetting())
         rows, cols = np.nonzero(region)
         if setting.planar:
-            surface = _plane(ext, ground, rows, cols, title, field)
+            surface = _plane(ext, ground, rows, cols, title, area)
         else:
             # Distances run along the sheet, never across a black border inside the bend.
             surface = _blend(region & open_, ext, ground, setting.t, rows, cols)
@@ -135,21 +134,25 @@ def interpolate_bends(
     return relief
 
 
-def _plane(ext, ground, rows, cols, title: str, field: str) -> np.ndarray:
+def _problem(area: str | None, message: str) -> InputProblem:
+    return DrawingProblem(message) if area is None else AreaProblem(area, message)
+
+
+def _plane(ext, ground, rows, cols, title: str, area: str | None) -> np.ndarray:
     """Least-squares plane h = a x + b y + c through the surrounding pixels (SVD)."""
     er, ec = np.nonzero(ext)
     design = np.column_stack([ec, er, np.ones_like(ec)]).astype(np.float64)
     coef, _, rank, _ = np.linalg.lstsq(design, ground, rcond=None)
     if rank < 3:
-        raise InputError(
-            field,
+        raise _problem(
+            area,
             f"planar bend of {title}: its surroundings lie on one line, so no plane is determined; "
             "use 't' instead of 'planar'",
         )
     misfit = float(np.abs(design @ coef - ground).max())
     if misfit > PLANE_TOLERANCE:
-        raise InputError(
-            field,
+        raise _problem(
+            area,
             f"planar bend of {title}: no plane fits its surroundings (they stray up to "
             f"{misfit:.2f} layers from the best plane, over the {PLANE_TOLERANCE} allowed); "
             "use 't' instead of 'planar', or change the neighbours' heights",

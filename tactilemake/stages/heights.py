@@ -14,7 +14,9 @@ from __future__ import annotations
 import graphlib
 from collections.abc import Iterable, Mapping, Sequence
 
-from tactilemake.spec.relations import Relation
+from tactilemake.core.errors import AreaProblem, InputProblem, RelationProblem
+from tactilemake.core.relations import DepthEntry, Relation
+from tactilemake.core.unionfind import UnionFind
 
 
 class DepthCycleError(ValueError):
@@ -29,22 +31,12 @@ class DepthCycleError(ValueError):
 
 def _merge_same(names: Sequence[str], relations: Iterable[Relation]) -> dict[str, str]:
     """Map every area to the first-named area it must share a height with."""
-    parent = {n: n for n in names}
     order = {n: i for i, n in enumerate(names)}
-
-    def find(n: str) -> str:
-        while parent[n] != n:
-            parent[n] = parent[parent[n]]
-            n = parent[n]
-        return n
-
+    sets = UnionFind(names, rank=order.__getitem__)
     for rel in relations:
         if rel.kind == "same":
-            a, b = find(rel.target), find(rel.source)
-            if a != b:
-                keep, drop = sorted((a, b), key=order.__getitem__)
-                parent[drop] = keep
-    return {n: find(n) for n in names}
+            sets.union(rel.target, rel.source)
+    return {n: sets.find(n) for n in names}
 
 
 def _cycles(
@@ -144,8 +136,8 @@ def solve_heights(
 
 
 def bend_problems(
-    relations: Sequence[tuple[int, str]], floors: Mapping[str, int], group_of: Mapping[str, int]
-) -> list[tuple[str, str]]:
+    entries: Sequence[DepthEntry], floors: Mapping[str, int], group_of: Mapping[str, int]
+) -> list[InputProblem]:
     """Relations and floors that do not fit the bends found in the drawing.
 
     Relations join two flat areas or two areas of one bend (whose heights are relative,
@@ -153,8 +145,8 @@ def bend_problems(
 
     Parameters
     ----------
-    relations : sequence of (int, str)
-        The spec's ``depth`` entries with their index.
+    entries : sequence of DepthEntry
+        The spec's parsed ``depth`` entries, in order (problems name them by index).
     floors : mapping of str to int
         ``min_layer`` per area.
     group_of : mapping of str to int
@@ -162,41 +154,34 @@ def bend_problems(
 
     Returns
     -------
-    list of (field, message)
+    list of RelationProblem and AreaProblem
     """
-    from tactilemake.spec.relations import parse_relation
-
-    problems = []
-    for index, text in relations:
-        for rel in parse_relation(text):
+    problems: list[InputProblem] = []
+    for index, entry in enumerate(entries):
+        for rel in entry.relations:
             gt, gs = group_of[rel.target], group_of[rel.source]
             if gt == gs:
                 continue
-            field = f"depth[{index}]"
             if gt and gs:
-                problems.append(
-                    (
-                        field,
-                        f"relation '{text}' crosses bend groups: {rel.target!r} and "
-                        f"{rel.source!r} lie in different bends; relate areas of one bend only",
-                    )
+                message = (
+                    f"relation '{entry.text}' crosses bend groups: {rel.target!r} and "
+                    f"{rel.source!r} lie in different bends; relate areas of one bend only"
                 )
             else:
                 bend, flat = (rel.target, rel.source) if gt else (rel.source, rel.target)
-                problems.append(
-                    (
-                        field,
-                        f"relation '{text}' joins bend area {bend!r} and flat area {flat!r}; "
-                        "a bend takes its height from its neighbours, so relate flat areas to "
-                        "flat areas and bend areas to areas of the same bend",
-                    )
+                message = (
+                    f"relation '{entry.text}' joins bend area {bend!r} and flat area {flat!r}; "
+                    "a bend takes its height from its neighbours, so relate flat areas to "
+                    "flat areas and bend areas to areas of the same bend"
                 )
+            problems.append(RelationProblem(index, message))
     for name, floor in floors.items():
         if group_of[name] and floor:
             problems.append(
-                (
-                    f"areas.{name}.min_layer",
+                AreaProblem(
+                    name,
                     f"{name!r} is a bend area, which takes its height from its neighbours; remove min_layer",
+                    part="min_layer",
                 )
             )
     return problems

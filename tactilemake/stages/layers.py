@@ -15,9 +15,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tactilemake.errors import InputError
-from tactilemake.stages.areas import FOUR
-from tactilemake.stages.bends import MIN_CONTACT_MM
+from tactilemake.core.artifacts import Label, Piece
+from tactilemake.core.constants import MIN_CONTACT_MM
+from tactilemake.core.errors import RelationProblem
+from tactilemake.core.pixels import FOUR
+from tactilemake.core.unionfind import UnionFind
 from tactilemake.stages.outlines import label_spot, trace_rings, trace_slits
 
 #: Neighbouring pixels whose local heights differ by this many layers are cut apart.
@@ -29,25 +31,6 @@ MIN_PART_MM2 = 4.0
 LIFT_EPS = 1e-4
 MIN_LABEL_FRACTION = 0.4  # narrowest label, relative to the requested size, before none is engraved
 CHAR_WIDTH = 0.75  # width of one engraved character relative to its height
-
-
-@dataclass(frozen=True)
-class Piece:
-    """One piece to cut: an outline with holes, and where its number is engraved."""
-
-    id: str  # "3.2" main layer 3 piece 2; "3s.1" support layer 3 piece 1
-    layer: int
-    role: str  # "main" | "support"
-    number: int
-    outer: np.ndarray  # (n, 2) float, (x, y) mm
-    holes: tuple[np.ndarray, ...]
-    slits: tuple[np.ndarray, ...]  # open inner cuts where the sheet steps, (m, 2) mm each
-    areas: tuple[int, ...]  # labels of the areas the piece covers
-    area_mm2: float
-    bent: bool
-    local_range: tuple[float, float]  # lowest and highest local height, layers
-    label_xy: tuple[float, float] | None
-    label_mm: float
 
 
 @dataclass(frozen=True)
@@ -115,33 +98,20 @@ def plan_sheets(
     groups: list[SheetGroup] = []
     bend_groups = sorted({int(g) for g in group[1:] if g})
     # Flat areas joined by bends, transitively: union-find over bend groups and flat labels.
-    parent = list(range(n + len(bend_groups) + 1))
-
-    def find(x: int) -> int:
-        while parent[x] != x:
-            parent[x] = parent[parent[x]]
-            x = parent[x]
-        return x
-
+    joined: UnionFind[int] = UnionFind()
     node_of_group = {g: n + i for i, g in enumerate(bend_groups)}
     touches: dict[int, dict[int, int]] = {g: {} for g in bend_groups}  # bend group -> flat -> offset
     for k in range(1, n):
         if is_bend[k]:
             g = int(group[k])
-            parent[find(k)] = find(node_of_group[g])
+            joined.union(node_of_group[g], k)
             for q in contact.get(k, {}):
                 if not is_bend[q]:
                     touches[g][q] = max(touches[g].get(q, -(10**9)), int(heights[k]))
-                    parent[find(q)] = find(node_of_group[g])
+                    joined.union(node_of_group[g], q)
     # Bend thickness over the flat areas (section 4.5): delta of touching offsets along each bend.
-    same = list(range(n))
-
-    def root(x: int) -> int:
-        while same[x] != x:
-            same[x] = same[same[x]]
-            x = same[x]
-        return x
-
+    same: UnionFind[int] = UnionFind()
+    root = same.find
     edges: list[tuple[int, int, int]] = []
     for g in bend_groups:
         flats = sorted(touches[g])
@@ -149,7 +119,7 @@ def plan_sheets(
             for f2 in flats[i + 1 :]:
                 delta = touches[g][f2] - touches[g][f1]
                 if delta == 0:
-                    same[root(f2)] = root(f1)
+                    same.union(f1, f2)
                 else:
                     lo, hi = (f1, f2) if delta > 0 else (f2, f1)
                     edges.append((lo, hi, abs(delta)))
@@ -161,7 +131,7 @@ def plan_sheets(
         order = list(sorter.static_order())
     except graphlib.CycleError as exc:
         cyc = ", ".join(names[k - 1] if 0 < k <= len(names) else f"unnamed-{k}" for k in exc.args[1])
-        raise InputError("depth", f"discontinuities on bends contradict each other around {cyc}") from None
+        raise RelationProblem(None, f"discontinuities on bends contradict each other around {cyc}") from None
     b_root: dict[int, int] = {}
     for node in order:
         b_root[node] = max((d + b_root.get(p, 0) for p, d in preds.get(node, [])), default=0)
@@ -175,9 +145,9 @@ def plan_sheets(
 
     members: dict[int, list[int]] = {}
     for g in bend_groups:
-        members.setdefault(find(node_of_group[g]), [])
+        members.setdefault(joined.find(node_of_group[g]), [])
     for k in range(1, n):
-        r = find(k)
+        r = joined.find(k)
         if r in members:
             members[r].append(k)
     for ks in members.values():
@@ -425,12 +395,12 @@ def extract_layers(
                 else np.zeros(plab[::step, ::step].shape, dtype=np.float32)
             )
             stacks.append((level, role, plab[::step, ::step].copy(), coarse_local.copy()))
-            pieces += _cut(plab, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm)
+            pieces += _cut(plab, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm, names)
         parts = above
     return Layers(tuple(pieces), tuple(groups), thickness.astype(np.int32), top, tuple(stacks))
 
 
-def _cut(plab, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm) -> list[Piece]:
+def _cut(plab, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm, names) -> list[Piece]:
     from scipy import ndimage
 
     out = []
@@ -466,23 +436,28 @@ def _cut(plab, local, labels, covered, level, role, pixel_mm, simplify_mm, label
         size = label_mm * min(1.0, radius / need) if spot is not None else 0.0
         if size < MIN_LABEL_FRACTION * label_mm:
             spot, size = None, 0.0
+        area_names = tuple(
+            names[int(a) - 1] if 0 < a <= len(names) else str(int(a))
+            for a in np.unique(labels[rs, cs][inside])
+        )
+        label = None
+        if spot is not None:
+            xy = ((spot[1] + cs.start + 0.5) * pixel_mm, (spot[0] + rs.start + 0.5) * pixel_mm)
+            label = Label(text, xy[0], xy[1], size)
         out.append(
             Piece(
                 id=text,
-                layer=level,
-                role=role,
-                number=k,
                 outer=outer,
                 holes=tuple(holes),
                 slits=slits,
-                areas=tuple(int(a) for a in np.unique(labels[rs, cs][inside])),
+                layer=level,
+                role=role,
+                number=k,
+                areas=area_names,
                 area_mm2=float(inside.sum()) * pixel_mm**2,
                 bent=bool(np.abs(vals).max() > 1e-6),
                 local_range=(float(vals.min()), float(vals.max())),
-                label_xy=None
-                if spot is None
-                else ((spot[1] + cs.start + 0.5) * pixel_mm, (spot[0] + rs.start + 0.5) * pixel_mm),
-                label_mm=size,
+                label=label,
             )
         )
     return out

@@ -22,6 +22,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from tactilemake.core.artifacts import Nesting, Piece, Placement, Sheet, cos_sin
+
 #: Slack, in mm, of the final exact check (floating-point noise of buffers and transforms).
 TOL_MM = 1e-6
 #: Contact smaller than this, in mm, between a grown piece and a cell does not mark the cell:
@@ -29,96 +31,18 @@ TOL_MM = 1e-6
 EPS_MM = 1e-9
 
 
-@dataclass(frozen=True)
-class NestPiece:
-    """One piece to nest: an outline with holes, in the piece's own mm coordinates."""
-
-    id: str
-    outer: np.ndarray  # (n, 2) float, (x, y) mm, closed implicitly
-    holes: tuple[np.ndarray, ...] = ()  # each (m, 2) float, (x, y) mm
-
-
-@dataclass(frozen=True)
-class Placement:
-    """Where a piece goes: rotate about the origin by ``rotation_deg``, then translate.
-
-    A point ``p`` of the piece lands at ``R @ p + (dx_mm, dy_mm)`` on sheet ``sheet``, with
-    ``R = [[cos a, -sin a], [sin a, cos a]]``. In the y-down sheet frame a positive angle
-    turns the piece clockwise as seen on screen. See :func:`place`.
-    """
-
-    id: str
-    sheet: int  # 0-based index into Nesting.sheets
-    rotation_deg: float
-    dx_mm: float
-    dy_mm: float
-
-
-@dataclass(frozen=True)
-class Sheet:
-    """One sheet of material and the pieces on it, in placing order."""
-
-    index: int
-    width_mm: float
-    height_mm: float
-    placements: tuple[Placement, ...]
-    utilisation: float  # piece area (holes subtracted) / sheet area
-    oversized: bool  # made to measure for one piece too big for the standard sheet
-
-
-@dataclass(frozen=True)
-class Nesting:
-    """Result of :func:`nest_pieces`."""
-
-    sheets: tuple[Sheet, ...]
-    utilisation: float  # all piece area / all sheet area, made-to-measure sheets included
-    oversized: tuple[str, ...]  # ids of pieces that fit no standard sheet in any rotation
-    gap_mm: float
-    margin_mm: float
-
-    def placement(self, piece_id: str) -> Placement:
-        """The placement of one piece; KeyError if it has none."""
-        for sheet in self.sheets:
-            for p in sheet.placements:
-                if p.id == piece_id:
-                    return p
-        raise KeyError(piece_id)
-
-
-def _cos_sin(deg: float) -> tuple[float, float]:
-    """cos and sin of an angle: the part beyond whole quarter turns, then those turns exactly.
-
-    Quarter turns must be exact so that a turned raster stays on the grid; rasterising and
-    :func:`place` both use this split, so they agree to the last bit.
-    """
-    q = math.floor(deg / 90.0)
-    f = math.radians(deg - 90.0 * q)
-    c, s = (1.0, 0.0) if f == 0 else (math.cos(f), math.sin(f))
-    for _ in range(q % 4):
-        c, s = -s, c
-    return c, s
-
-
-def place(points: np.ndarray, placement: Placement) -> np.ndarray:
-    """Points (n, 2) mm in piece coordinates -> (n, 2) mm on the placement's sheet."""
-    pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    c, s = _cos_sin(placement.rotation_deg)
-    x, y = pts[:, 0], pts[:, 1]
-    return np.column_stack([c * x - s * y + placement.dx_mm, s * x + c * y + placement.dy_mm])
-
-
 def _move(geom, deg: float, shift: tuple[float, float] = (0.0, 0.0)):
     """A shapely geometry rotated like :func:`place`, then shifted."""
     import shapely
 
-    c, s = _cos_sin(deg)
+    c, s = cos_sin(deg)
     dx, dy = shift
     return shapely.transform(
         geom, lambda p: np.column_stack([c * p[:, 0] - s * p[:, 1] + dx, s * p[:, 0] + c * p[:, 1] + dy])
     )
 
 
-def _geometry(piece: NestPiece, index: int):
+def _geometry(piece: Piece, index: int):
     """Valid shapely (Multi)Polygon of a piece; ValueError naming the piece otherwise."""
     import shapely
     from shapely.geometry import Polygon
@@ -416,7 +340,7 @@ def _check_args(pieces, sheet_width_mm, sheet_height_mm, gap_mm, margin_mm, rota
 
 
 def nest_pieces(
-    pieces: Sequence[NestPiece],
+    pieces: Sequence[Piece],
     *,
     sheet_width_mm: float = 600.0,
     sheet_height_mm: float = 400.0,
@@ -430,7 +354,7 @@ def nest_pieces(
 
     Parameters
     ----------
-    pieces : sequence of NestPiece
+    pieces : sequence of Piece
         Outlines (n, 2) float mm with holes, in any coordinates; ids must be unique.
     sheet_width_mm, sheet_height_mm : float, optional
         Size of one standard sheet.

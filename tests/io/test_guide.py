@@ -4,7 +4,10 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from tactilemake.io.guide import PDF_DATE, GuidePiece, gluing_order, guide_page_svg, guide_pdf
+from tactilemake.core.artifacts import Label, Piece
+from tactilemake.io.guide import guide_page_svg
+from tactilemake.io.pdf import PDF_DATE
+from tactilemake.io.pdf import pages_pdf as guide_pdf
 
 SVG = "{http://www.w3.org/2000/svg}"
 
@@ -13,15 +16,17 @@ def rect(x, y, w, h):
     return np.array([[x, y], [x + w, y], [x + w, y + h], [x, y + h]], dtype=float)
 
 
-BELOW = [GuidePiece("1.1", rect(0, 0, 200, 100))]
+BELOW = [Piece("1.1", rect(0, 0, 200, 100))]
 PIECES = [
-    GuidePiece("2.10", rect(10, 10, 60, 40), holes=(rect(20, 20, 10, 10),), label_xy=(55.0, 30.0)),
-    GuidePiece("2.3", rect(100, 10, 90, 80), bent=True, supports=("2s.2", "2s.1")),
-    GuidePiece("2s.1", rect(110, 30, 20, 40), role="support"),
-    GuidePiece("2s.2", rect(150, 30, 20, 40), role="support"),
-    GuidePiece("2.9", rect(10, 60, 60, 30)),
-    GuidePiece("2.4", rect(80, 95, 1, 1)),  # far too small for its id at any print scale
+    Piece("2.10", rect(10, 10, 60, 40), holes=(rect(20, 20, 10, 10),), label=Label("2.10", 55.0, 30.0, 4.0)),
+    Piece("2.3", rect(100, 10, 90, 80), bent=True, supports=("2s.2", "2s.1")),
+    Piece("2s.1", rect(110, 30, 20, 40), role="support"),
+    Piece("2s.2", rect(150, 30, 20, 40), role="support"),
+    Piece("2.9", rect(10, 60, 60, 30)),
+    Piece("2.4", rect(80, 95, 1, 1)),  # far too small for its id at any print scale
 ]
+#: A gluing order of PIECES (supports before the sheet bent over them), as the assembly gives one.
+ORDER = ["2s.1", "2s.2", "2.3", "2.4", "2.9", "2.10"]
 
 
 def page(**kw):
@@ -32,7 +37,7 @@ def page(**kw):
         height_mm=100.0,
         below=BELOW,
         pieces=PIECES,
-        order=gluing_order(PIECES),
+        order=ORDER,
     )
     return guide_page_svg(**(args | kw))
 
@@ -49,39 +54,23 @@ def listed(svg):
     return [t for t, _ in texts(svg, "panel") if re.fullmatch(r"\d+\.", t) is None][-len(PIECES) :]
 
 
-def test_gluing_order_puts_supports_first_then_main_pieces_by_id():
-    assert gluing_order(PIECES) == ["2s.1", "2s.2", "2.3", "2.4", "2.9", "2.10"]
-
-
-def test_gluing_order_puts_a_bent_support_after_its_own_supports():
-    pieces = [
-        GuidePiece("3s.1", rect(0, 0, 5, 5), role="support", bent=True, supports=("3s.2",)),
-        GuidePiece("3s.2", rect(0, 0, 5, 5), role="support"),
-        GuidePiece("3.1", rect(0, 0, 9, 9), bent=True, supports=("3s.1",)),
-    ]
-    assert gluing_order(pieces) == ["3s.2", "3s.1", "3.1"]
-
-
 def test_a_support_from_an_earlier_layer_is_named_but_does_not_constrain_the_order():
-    pieces = [GuidePiece("2.1", rect(0, 0, 50, 50), bent=True, supports=("1s.7", "2s.1")), PIECES[2]]
-    assert gluing_order(pieces) == ["2s.1", "2.1"]
+    pieces = [Piece("2.1", rect(0, 0, 50, 50), bent=True, supports=("1s.7", "2s.1")), PIECES[2]]
     svg = page(pieces=pieces, order=["2s.1", "2.1"])
     assert "2.1 bent over 1s.7, 2s.1" in [t for t, _ in texts(svg, "panel")]
 
 
 def test_a_piece_cannot_support_itself():
-    pieces = [GuidePiece("2.1", rect(0, 0, 5, 5), bent=True, supports=("2.1",))]
+    pieces = [Piece("2.1", rect(0, 0, 5, 5), bent=True, supports=("2.1",))]
     with pytest.raises(ValueError, match=re.escape("pieces[0] ('2.1'): a piece cannot support itself")):
-        gluing_order(pieces)
+        page(pieces=pieces, order=["2.1"])
 
 
-def test_gluing_order_rejects_a_cycle():
-    pieces = [
-        GuidePiece("a", rect(0, 0, 5, 5), bent=True, supports=("b",)),
-        GuidePiece("b", rect(0, 0, 5, 5), bent=True, supports=("a",)),
-    ]
-    with pytest.raises(ValueError, match=re.escape("supports form a cycle among a, b")):
-        gluing_order(pieces)
+def test_a_bent_piece_before_its_support_is_refused():
+    with pytest.raises(
+        ValueError, match=re.escape("order: bent piece '2.3' comes before its support '2s.2'")
+    ):
+        page(order=["2s.1", "2.3", "2s.2", "2.4", "2.9", "2.10"])
 
 
 @pytest.mark.parametrize(
@@ -173,8 +162,8 @@ def test_page_is_the_same_text_every_time():
 
 
 def test_a_long_list_still_leaves_room_for_the_drawing():
-    pieces = [GuidePiece(f"5.{k}", rect(2 * k % 190, 5 * (k // 95), 1.5, 4)) for k in range(1, 121)]
-    svg = page(pieces=pieces, order=gluing_order(pieces))
+    pieces = [Piece(f"5.{k}", rect(2 * k % 190, 5 * (k // 95), 1.5, 4)) for k in range(1, 121)]
+    svg = page(pieces=pieces, order=[p.id for p in pieces])
     entries = [t for t, _ in texts(svg, "panel")]
     assert all(f"5.{k}" in entries or f"5.{k} *" in entries for k in range(1, 121))
     assert "120." in entries
@@ -214,7 +203,7 @@ def test_pdf_bytes_do_not_depend_on_the_process_or_the_clock(tmp_path):
     for i, svg in enumerate(pages):
         (tmp_path / f"{i}.svg").write_text(svg, encoding="utf-8")
     code = (
-        "import sys, pathlib; from tactilemake.io.guide import guide_pdf; "
+        "import sys, pathlib; from tactilemake.io.pdf import pages_pdf as guide_pdf; "
         "d = pathlib.Path(sys.argv[1]); "
         "sys.stdout.buffer.write(guide_pdf([(d / f'{i}.svg').read_text('utf-8') for i in range(2)]))"
     )

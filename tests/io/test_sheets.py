@@ -8,9 +8,11 @@ import numpy as np
 import pytest
 from shapely.geometry import Polygon
 
+from tactilemake.core.artifacts import Piece, place
+from tactilemake.core.strokefont import text_strokes
 from tactilemake.io.sheets import sheet_dxf, sheet_svg
-from tactilemake.io.strokefont import text_strokes
-from tactilemake.stages.nesting import NestPiece, nest_pieces, place
+from tactilemake.stages.cutorder import sheet_paths
+from tactilemake.stages.nesting import nest_pieces
 
 SVG = "{http://www.w3.org/2000/svg}"
 
@@ -21,9 +23,9 @@ def rect(w, h, x=0.0, y=0.0):
 
 # Pieces in artwork coordinates; the triangle ends up in the frame's hole.
 PIECES = [
-    NestPiece("1.1", rect(200, 200, 30, 40), (rect(150, 150, 55, 65),)),
-    NestPiece("1.2", rect(100, 100, 400, 10)),
-    NestPiece("2.1", np.array([[0, 0], [100, 0], [0, 60.0]])),
+    Piece("1.1", rect(200, 200, 30, 40), (rect(150, 150, 55, 65),)),
+    Piece("1.2", rect(100, 100, 400, 10)),
+    Piece("2.1", np.array([[0, 0], [100, 0], [0, 60.0]])),
 ]
 SLITS = {"1.1": [np.array([[35.0, 45.0], [45.0, 50.0], [50.0, 60.0]])]}  # in the frame's solid part
 ENGRAVINGS = {
@@ -62,7 +64,9 @@ def path_points(d):
 
 
 def test_svg_is_the_sheet_at_true_scale_with_layers(nesting):
-    svg = sheet_svg(PIECES, nesting, 0, engravings=ENGRAVINGS, slits=SLITS, metadata={"spec": "x.yaml"})
+    svg = sheet_svg(
+        sheet_paths(PIECES, nesting, 0, engravings=ENGRAVINGS, slits=SLITS), metadata={"spec": "x.yaml"}
+    )
     root = ET.fromstring(svg)
     assert (root.get("width"), root.get("height"), root.get("viewBox")) == ("250mm", "320mm", "0 0 250 320")
     groups = root.findall(f"{SVG}g")
@@ -87,16 +91,16 @@ def test_svg_is_the_sheet_at_true_scale_with_layers(nesting):
 
 
 def test_svg_of_an_oversized_sheet_has_its_own_size():
-    pieces = [NestPiece("big", rect(700, 100)), NestPiece("s", rect(10, 10))]
+    pieces = [Piece("big", rect(700, 100)), Piece("s", rect(10, 10))]
     nesting = nest_pieces(pieces)
-    root = ET.fromstring(sheet_svg(pieces, nesting, 1, title="Madonna: oversized"))
+    root = ET.fromstring(sheet_svg(sheet_paths(pieces, nesting, 1), title="Madonna: oversized"))
     assert (root.get("width"), root.get("height")) == ("710mm", "110mm")
     assert root.find(f"{SVG}title").text == "Madonna: oversized"
 
 
 def test_dxf_round_trip(nesting, tmp_path):
     path = tmp_path / "sheet.dxf"
-    path.write_bytes(sheet_dxf(PIECES, nesting, 0, engravings=ENGRAVINGS, slits=SLITS))
+    path.write_bytes(sheet_dxf(sheet_paths(PIECES, nesting, 0, engravings=ENGRAVINGS, slits=SLITS)))
     doc = ezdxf.readfile(path)
     assert doc.header["$INSUNITS"] == 4
     assert {(layer.dxf.name, layer.dxf.color) for layer in doc.layers} >= {("CUT", 1), ("ENGRAVE", 5)}
@@ -119,8 +123,8 @@ def test_dxf_round_trip(nesting, tmp_path):
 
 
 def test_dxf_bytes_are_identical_across_writes(nesting):
-    first = sheet_dxf(PIECES, nesting, 0, engravings=ENGRAVINGS, slits=SLITS)
-    assert sheet_dxf(PIECES, nesting, 0, engravings=ENGRAVINGS, slits=SLITS) == first
+    first = sheet_dxf(sheet_paths(PIECES, nesting, 0, engravings=ENGRAVINGS, slits=SLITS))
+    assert sheet_dxf(sheet_paths(PIECES, nesting, 0, engravings=ENGRAVINGS, slits=SLITS)) == first
     assert b"$TDCREATE" in first and b"{00000000-0000-0000-0000-000000000000}" in first
 
 
@@ -129,10 +133,12 @@ def test_dxf_bytes_are_identical_across_processes():
     # seeds 1 and 4 gave different bytes before sheet_dxf fixed that order.
     script = (
         "import hashlib, numpy as np\n"
-        "from tactilemake.stages.nesting import NestPiece, nest_pieces\n"
+        "from tactilemake.core.artifacts import Piece\n"
+        "from tactilemake.stages.cutorder import sheet_paths\n"
+        "from tactilemake.stages.nesting import nest_pieces\n"
         "from tactilemake.io.sheets import sheet_dxf\n"
-        "p = [NestPiece('a', np.array([[0, 0], [50, 0], [0, 40.0]]))]\n"
-        "print(hashlib.sha256(sheet_dxf(p, nest_pieces(p), 0)).hexdigest())\n"
+        "p = [Piece('a', np.array([[0, 0], [50, 0], [0, 40.0]]))]\n"
+        "print(hashlib.sha256(sheet_dxf(sheet_paths(p, nest_pieces(p), 0))).hexdigest())\n"
     )
     digests = {
         subprocess.run(
@@ -162,13 +168,12 @@ def test_dxf_bytes_are_identical_across_processes():
     ],
 )
 def test_bad_arguments_are_named(nesting, sheet, kwargs, message):
-    for writer in (sheet_svg, sheet_dxf):
-        with pytest.raises(ValueError) as err:
-            writer(PIECES, nesting, sheet, **kwargs)
-        assert str(err.value) == message
+    with pytest.raises(ValueError) as err:
+        sheet_paths(PIECES, nesting, sheet, **kwargs)
+    assert str(err.value) == message
 
 
 def test_pieces_missing_from_the_input_are_named(nesting):
     with pytest.raises(ValueError) as err:
-        sheet_svg(PIECES[:1], nesting, 0)
+        sheet_paths(PIECES[:1], nesting, 0)
     assert str(err.value) == "sheet 0 places pieces not given: '1.2', '2.1'"

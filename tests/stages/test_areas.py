@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tactilemake.errors import InputError
+from tactilemake.core.errors import AreaProblem, DrawingProblem
 from tactilemake.stages.areas import fill_borders, label_areas
 
 
@@ -143,11 +143,11 @@ def test_areas_are_4_connected():
     ],
 )
 def test_bad_seed_names_the_area(seed, message):
-    with pytest.raises(InputError) as info:
+    with pytest.raises(AreaProblem) as info:
         label_areas(TWO_ROOMS, {"left": (0, 0), "sky": seed})
-    assert info.value.field == "areas.sky"
+    assert info.value.area == "sky"
     assert info.value.message == message
-    assert str(info.value) == f"areas.sky: {message}"
+    assert str(info.value) == message
 
 
 def test_a_non_mask_array_is_refused_naming_what_it_got():
@@ -158,9 +158,9 @@ def test_a_non_mask_array_is_refused_naming_what_it_got():
 
 
 def test_image_of_borders_only_is_an_input_error():
-    with pytest.raises(InputError) as info:
+    with pytest.raises(DrawingProblem) as info:
         label_areas(np.ones((3, 3), dtype=bool), {})
-    assert str(info.value) == ("source.edges: the edge image has no area interiors (every pixel is a border)")
+    assert str(info.value) == "the edge image has no area interiors (every pixel is a border)"
 
 
 def test_fill_borders_leaves_a_full_labelling_alone():

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from conftest import BLACK, CYAN, RED, WHITE, states, write_rgb
 
-from tactilemake.errors import InputError
+from tactilemake.core.errors import AreaProblem
 from tactilemake.io.edges import BEND, BEND_BORDER, BORDER, FLAT, classify_rgb, read_png_edges
 from tactilemake.stages.areas import label_areas
 
@@ -248,8 +248,7 @@ def test_seed_on_a_red_pixel_is_refused():
         "..rr..",
         "..rr..",
     )
-    with pytest.raises(InputError) as err:
+    with pytest.raises(AreaProblem) as err:
         label_areas(s, {"a": (0, 0), "b": (0, 2)})
-    assert str(err.value) == (
-        "areas.b: seed lies on a bend border pixel; move it into the interior of the area"
-    )
+    assert err.value.area == "b"
+    assert str(err.value) == ("seed lies on a bend border pixel; move it into the interior of the area")

@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 from conftest import states
 
-from tactilemake.errors import InputError
-from tactilemake.io.edges import BEND, BEND_BORDER, BORDER, FLAT
+from tactilemake.core.errors import AreaProblem
+from tactilemake.core.pixels import BEND, BEND_BORDER, BORDER, FLAT
 from tactilemake.stages.areas import FOUR, label_areas
 from tactilemake.stages.bends import BendSetting, interpolate_bends
 
@@ -243,12 +243,12 @@ def test_planar_bend_that_fits_no_plane_names_the_bend_and_the_misfit():
     labels, heights = saddle()
     is_bend = np.arange(6) == 5
     group = is_bend.astype(np.int32)
-    with pytest.raises(InputError) as err:
+    with pytest.raises(AreaProblem) as err:
         interpolate_bends(
             labels, heights, is_bend, group, settings={1: BendSetting(planar=True)}, names=SADDLE_NAMES
         )
     # By symmetry the best plane is h = 1 and every surrounding pixel lies 1 layer off it.
-    assert err.value.field == "areas.saddle"
+    assert err.value.area == "saddle"
     assert err.value.message == (
         "planar bend of saddle: no plane fits its surroundings (they stray up to 1.00 layers from "
         "the best plane, over the 0.5 allowed); use 't' instead of 'planar', or change the "
@@ -262,10 +262,11 @@ def test_planar_bend_that_fits_no_plane_names_the_bend_and_the_misfit():
 
 def test_planar_bend_whose_surroundings_lie_on_a_line_is_refused():
     labels = straight()[:, :30]  # no right flat area: only the left seam (col 9) remains
-    with pytest.raises(InputError) as err:
+    with pytest.raises(AreaProblem) as err:
         ramp(labels, settings={1: BendSetting(planar=True)}, names=("meadow", "unused", "stream"))
+    assert err.value.area == "stream"
     assert str(err.value) == (
-        "areas.stream: planar bend of stream: its surroundings lie on one line, so no plane is "
+        "planar bend of stream: its surroundings lie on one line, so no plane is "
         "determined; use 't' instead of 'planar'"
     )
 
@@ -283,12 +284,13 @@ def test_bend_inside_a_black_outline_touches_no_flat_area():
         "..........",
     )
     areas = label_areas(s, {"bg": (0, 0), "island": (2, 3)})
-    with pytest.raises(InputError) as err:
+    with pytest.raises(AreaProblem) as err:
         interpolate_bends(
             areas.labels, np.array([0, 0, 0]), areas.bend, areas.group, cut=areas.cut, names=areas.names
         )
+    assert err.value.area == "island"
     assert str(err.value) == (
-        "areas.island: the bend of island touches no flat area directly; a bend bends between the "
+        "the bend of island touches no flat area directly; a bend bends between the "
         "flat areas it meets without a black border (cyan against white, or across a red line)"
     )
 
@@ -304,12 +306,13 @@ def test_bend_error_names_every_area_of_the_bend():
     )
     areas = label_areas(s, {"bg": (0, 0), "arm": (2, 2), "cuff": (2, 8)})
     assert list(areas.group) == [0, 0, 1, 1]
-    with pytest.raises(InputError) as err:
+    with pytest.raises(AreaProblem) as err:
         interpolate_bends(
             areas.labels, np.array([0, 0, 0, 1]), areas.bend, areas.group, cut=areas.cut, names=areas.names
         )
+    assert err.value.area == "arm"
     assert str(err.value) == (
-        "areas.arm: the bend of arm, cuff touches no flat area directly; a bend bends between the "
+        "the bend of arm, cuff touches no flat area directly; a bend bends between the "
         "flat areas it meets without a black border (cyan against white, or across a red line)"
     )
 

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import pytest
 
-from tactilemake.spec.relations import parse_relation
+from tactilemake.core.relations import parse_relation
 from tactilemake.stages.heights import DepthCycleError, solve_heights
 
 

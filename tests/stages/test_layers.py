@@ -53,7 +53,7 @@ def test_one_flat_area_is_one_base_piece():
     (layer0,) = layers_of(labels, [0, 0])
     (piece,) = layer0
     assert piece.number == 1
-    assert piece.areas == (1,)
+    assert piece.areas == ("1",)
     assert piece.area_mm2 == pytest.approx(24 * P * P)
     assert bounds_ok(piece.outer, (0.0, 0.0, 3.0, 2.0))
     assert piece.holes == ()
@@ -76,10 +76,10 @@ def test_raised_half_is_a_second_layer():
         "111222",
     )
     layer0, layer1 = layers_of(labels, [0, 0, 1])
-    assert [p.areas for p in layer0] == [(1, 2)]
+    assert [p.areas for p in layer0] == [("1", "2")]
     assert layer0[0].area_mm2 == pytest.approx(24 * P * P)
     (top,) = layer1
-    assert top.areas == (2,)
+    assert top.areas == ("2",)
     assert top.area_mm2 == pytest.approx(12 * P * P)
     assert bounds_ok(top.outer, (1.5, 0.0, 3.0, 2.0))
 
@@ -99,7 +99,7 @@ def test_ring_is_cut_with_a_hole():
     assert base.holes == ()
     assert base.area_mm2 == pytest.approx(49 * P * P)
     (ring,) = layer1
-    assert ring.areas == (2,)
+    assert ring.areas == ("2",)
     assert ring.area_mm2 == pytest.approx(16 * P * P)
     assert bounds_ok(ring.outer, (0.5, 0.5, 3.0, 3.0))
     (hole,) = ring.holes
@@ -118,7 +118,7 @@ def test_island_in_a_hole_is_a_separate_piece():
     assert len(layer1) == 2
     ring, island = layer1
     assert len(ring.holes) == 1
-    assert island.areas == (3,)
+    assert island.areas == ("3",)
     assert island.holes == ()
     assert bounds_ok(island.outer, (1.0, 1.0, 1.5, 1.5))
 
@@ -143,7 +143,7 @@ def test_areas_of_one_height_that_touch_are_one_piece():
     )
     _, layer1 = layers_of(labels, [0, 0, 1, 1])
     (piece,) = layer1
-    assert piece.areas == (2, 3)
+    assert piece.areas == ("2", "3")
     assert bounds_ok(piece.outer, (0.5, 0.0, 2.0, 1.0))
 
 
@@ -179,9 +179,10 @@ def test_number_goes_under_the_next_layer_and_never_on_an_exposed_surface():
     layer0, layer1 = layers_of(labels, [0, 0, 1], pixel_mm=1.0, label_mm=4.0)
     x, y = layer0[0].label_xy
     assert 0 < x < 20 and 0 < y < 20, "label should lie under the raised block"
-    assert layer0[0].label_mm == 4.0
+    assert layer0[0].label.height_mm == 4.0
+    assert layer0[0].label.text == "0.1"
     # Nothing covers the top piece: a number there would be felt, so it gets none.
-    assert (layer1[0].label_xy, layer1[0].label_mm) == (None, 0.0)
+    assert layer1[0].label is None
 
 
 def test_no_number_where_the_covered_part_is_too_small_for_it():
@@ -189,10 +190,9 @@ def test_no_number_where_the_covered_part_is_too_small_for_it():
     labels[10:12, 10:12] = 2
     layer0, layer1 = layers_of(labels, [0, 0, 1], pixel_mm=1.0, label_mm=4.0)
     # The base sheet is covered only by a 2 x 2 speck: no room for a number that stays hidden.
-    assert (layer0[0].label_xy, layer0[0].label_mm) == (None, 0.0)
+    assert layer0[0].label is None
     (speck,) = layer1
-    assert speck.label_xy is None
-    assert speck.label_mm == 0.0
+    assert speck.label is None
 
 
 def test_heights_need_one_value_per_label():

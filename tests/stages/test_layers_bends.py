@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from tactilemake.errors import InputError
+from tactilemake.core.errors import RelationProblem
 from tactilemake.stages.assembly import EPS, plan_assembly
 from tactilemake.stages.bends import interpolate_bends
 from tactilemake.stages.layers import SheetGroup, extract_layers, plan_sheets
@@ -72,9 +72,10 @@ def test_contradicting_discontinuities_name_the_areas():
     is_bend = np.array([0, 0, 1, 1, 0, 1, 1], dtype=bool)
     group = np.array([0, 0, 1, 1, 0, 2, 2])
     heights = np.array([0, 0, 0, 1, 1, 1, 0])
-    with pytest.raises(InputError) as err:
+    with pytest.raises(RelationProblem) as err:
         plan_sheets(labels, heights, is_bend, group, names)
-    assert str(err.value) == "depth: discontinuities on bends contradict each other around b, a, b"
+    assert err.value.index is None
+    assert str(err.value) == "discontinuities on bends contradict each other around b, a, b"
 
 
 def straight(rows: int = 12, top: int | None = None) -> np.ndarray:
@@ -145,7 +146,7 @@ def build(labels, heights, is_bend, group, cut=None):
 
 
 def summary(pieces):
-    return [(p.id, p.role, p.bent, p.areas, p.area_mm2) for p in pieces]
+    return [(p.id, p.role, p.bent, tuple(map(int, p.areas)), p.area_mm2) for p in pieces]
 
 
 def test_a_raised_sheet_rests_on_support_pieces():
@@ -182,7 +183,7 @@ def test_a_sheet_whose_base_is_higher_bends_down_and_needs_no_support():
     relief, result, asm = build(labels, heights, IS_BEND, GROUP, cut)
     assert result.groups[0].base == 2
     sheet = next(p for p in result.pieces if p.bent)
-    assert (sheet.id, sheet.areas) == ("2.1", (1, 2, 3, 4))
+    assert (sheet.id, sheet.areas) == ("2.1", ("1", "2", "3", "4"))
     assert sheet.local_range == pytest.approx((-2.0, 0.0), abs=1e-6)
     assert {p.role for p in result.pieces} == {"main"}
     assert np.abs(result.top - (relief + 1)).max() < 1e-6
@@ -270,7 +271,7 @@ def test_a_step_that_does_not_split_the_sheet_is_cut_as_a_slit():
     heights = np.array([0, 0, 0, 2])
     relief, result, asm = build(labels, heights, IS_BEND[:4], GROUP[:4])
     sheet = result.pieces[0]
-    assert (sheet.id, sheet.bent, sheet.areas) == ("0.1", True, (1, 2, 3))
+    assert (sheet.id, sheet.bent, sheet.areas) == ("0.1", True, ("1", "2", "3"))
     assert len(sheet.slits) == 1
     np.testing.assert_allclose(sheet.slits[0], [[10.0, 0.0], [10.0, 5.0]], atol=1e-9)
     assert [p.id for p in result.pieces] == ["0.1", "0s.1", "1.1"]
@@ -328,4 +329,4 @@ def test_a_black_border_around_a_bend_is_cut_even_where_heights_nearly_agree():
     assert 0 < relief[14, 13] < 0.5  # the sheet just above D's left end
     result = extract_layers(labels, relief, heights, is_bend=is_bend, group=group, cut=cut, pixel_mm=1.0)
     layer0 = [p for p in result.pieces if p.layer == 0 and p.role == "main"]
-    assert sorted(p.areas for p in layer0) == [(1, 2, 3), (4,)]
+    assert sorted(p.areas for p in layer0) == [("1", "2", "3"), ("4",)]

@@ -5,7 +5,8 @@ import pytest
 import shapely
 from shapely.geometry import Polygon
 
-from tactilemake.stages.nesting import NestPiece, Placement, nest_pieces, place
+from tactilemake.core.artifacts import Piece, Placement, place
+from tactilemake.stages.nesting import nest_pieces
 
 
 def rect(w, h, x=0.0, y=0.0):
@@ -24,7 +25,7 @@ def random_pieces(seed, n):
     for k in range(n):
         if k % 25 == 0:
             outer = rect(300, 200, *rng.uniform(-500, 500, 2))
-            pieces.append(NestPiece(f"big{k}", outer, (rect(80, 80, *(outer[0] + 40)),)))
+            pieces.append(Piece(f"big{k}", outer, (rect(80, 80, *(outer[0] + 40)),)))
             continue
         r = rng.uniform(5, 30)
         m = int(rng.integers(5, 24))
@@ -36,7 +37,7 @@ def random_pieces(seed, n):
         if k % 3 == 0 and Polygon(outer).buffer(-4).contains(shapely.Point(centre).buffer(2.1)):
             t = np.linspace(0, 2 * np.pi, 12, endpoint=False)
             holes = (np.column_stack([2 * np.cos(t), 2 * np.sin(t)]) + centre,)
-        pieces.append(NestPiece(f"p{k}", outer, holes))
+        pieces.append(Piece(f"p{k}", outer, holes))
     return pieces
 
 
@@ -60,9 +61,7 @@ def assert_valid_layout(pieces, nesting, *, gap, margin):
 
 def test_four_squares_fill_one_sheet_column_by_column():
     square = rect(100, 100)
-    nesting = nest_pieces(
-        [NestPiece(f"s{k}", square) for k in range(4)], sheet_width_mm=250, sheet_height_mm=250
-    )
+    nesting = nest_pieces([Piece(f"s{k}", square) for k in range(4)], sheet_width_mm=250, sheet_height_mm=250)
     assert len(nesting.sheets) == 1
     # Grown by half the 3 mm gap, a square is exactly 103 cells: neighbours are exactly 3 mm
     # apart and the first touches the 5 mm margin. Left column first, then down.
@@ -77,7 +76,7 @@ def test_four_squares_fill_one_sheet_column_by_column():
 
 
 def test_a_fifth_square_opens_a_second_sheet():
-    pieces = [NestPiece(f"s{k}", rect(100, 100, 7 * k, -3 * k)) for k in range(5)]
+    pieces = [Piece(f"s{k}", rect(100, 100, 7 * k, -3 * k)) for k in range(5)]
     nesting = nest_pieces(pieces, sheet_width_mm=250, sheet_height_mm=250)
     assert [len(s.placements) for s in nesting.sheets] == [4, 1]
     assert nesting.placement("s4") == Placement("s4", 1, 0.0, 5.0 - 28, 5.0 + 12)
@@ -97,7 +96,7 @@ def test_place_rotates_about_the_origin_then_translates():
 
 
 def test_rotation_saves_a_sheet():
-    pieces = [NestPiece(f"r{k}", rect(350, 150)) for k in range(3)]
+    pieces = [Piece(f"r{k}", rect(350, 150)) for k in range(3)]
     upright = nest_pieces(pieces, rotations=(0,))
     assert [len(s.placements) for s in upright.sheets] == [2, 1]
     turned = nest_pieces(pieces)
@@ -110,7 +109,7 @@ def test_rotation_saves_a_sheet():
 
 
 def test_a_piece_that_fits_only_turned_is_turned_not_oversized():
-    piece = NestPiece("long", rect(350, 150))
+    piece = Piece("long", rect(350, 150))
     nesting = nest_pieces([piece], sheet_width_mm=200, sheet_height_mm=400)
     assert nesting.oversized == ()
     assert nesting.sheets[0].placements == (Placement("long", 0, 90.0, 155.0, 5.0),)
@@ -124,9 +123,9 @@ def test_a_piece_that_fits_only_turned_is_turned_not_oversized():
 
 def test_oversized_pieces_get_their_own_sheets_after_the_standard_ones():
     pieces = [
-        NestPiece("huge", rect(700, 100, 10, 10)),
-        NestPiece("small", rect(50, 50)),
-        NestPiece("tall", rect(100, 650, -20, 0)),  # too tall upright, too wide turned
+        Piece("huge", rect(700, 100, 10, 10)),
+        Piece("small", rect(50, 50)),
+        Piece("tall", rect(100, 650, -20, 0)),  # too tall upright, too wide turned
     ]
     nesting = nest_pieces(pieces)
     assert nesting.oversized == ("huge", "tall")
@@ -145,8 +144,8 @@ def test_a_piece_whose_cells_overflow_but_which_fits_exactly_gets_a_standard_she
     # A 64-gon of diameter 390 fits the 390 mm usable height exactly, but its grown cells
     # (mitred corners reach past 196.5 mm) are 394 rows for a 393-row grid.
     t = np.linspace(0, 2 * np.pi, 64, endpoint=False)
-    disc = NestPiece("disc", np.column_stack([195 * np.cos(t), 195 * np.sin(t)]))
-    small = NestPiece("small", rect(50, 50))
+    disc = Piece("disc", np.column_stack([195 * np.cos(t), 195 * np.sin(t)]))
+    small = Piece("small", rect(50, 50))
     nesting = nest_pieces([disc, small])
     assert nesting.oversized == ()
     assert len(nesting.sheets) == 1
@@ -155,8 +154,8 @@ def test_a_piece_whose_cells_overflow_but_which_fits_exactly_gets_a_standard_she
 
 
 def test_small_pieces_go_into_holes_unless_told_not_to():
-    frame = NestPiece("frame", rect(200, 200), (rect(150, 150, 25, 25),))
-    small = NestPiece("small", rect(100, 100))
+    frame = Piece("frame", rect(200, 200), (rect(150, 150, 25, 25),))
+    small = Piece("small", rect(100, 100))
     nesting = nest_pieces([frame, small], sheet_width_mm=250, sheet_height_mm=250)
     assert len(nesting.sheets) == 1
     hole = Polygon(place(frame.holes[0], nesting.placement("frame")))
@@ -204,14 +203,14 @@ def test_any_angle_works():
 
 
 def test_no_gap_allows_touching_only():
-    pieces = [NestPiece(f"s{k}", rect(50, 50)) for k in range(4)]
+    pieces = [Piece(f"s{k}", rect(50, 50)) for k in range(4)]
     nesting = nest_pieces(pieces, sheet_width_mm=100, sheet_height_mm=100, gap_mm=0.0, margin_mm=0.0)
     assert [(p.dx_mm, p.dy_mm) for p in nesting.sheets[0].placements] == [(0, 0), (0, 50), (50, 0), (50, 50)]
     assert nesting.utilisation == 1.0
 
 
 def test_self_touching_outline_is_repaired():
-    bowtie_ish = NestPiece("b", np.array([[0, 0], [10, 0], [10, 10], [5, 0.0], [0, 10]]))
+    bowtie_ish = Piece("b", np.array([[0, 0], [10, 0], [10, 10], [5, 0.0], [0, 10]]))
     nesting = nest_pieces([bowtie_ish])
     assert len(nesting.sheets) == 1
 
@@ -230,12 +229,12 @@ def test_empty_input_gives_no_sheets():
         ([], {"margin_mm": 200.0}, "margin_mm 200.0 leaves no room on a 600.0 x 400.0 mm sheet"),
         ([], {"rotations": ()}, "rotations must name at least one angle, got ()"),
         ([], {"rotations": (0, float("nan"))}, "rotations must be finite angles in degrees, got (0, nan)"),
-        ([NestPiece("a", rect(1, 1)), NestPiece("a", rect(1, 1))], {}, "pieces[1]: id 'a' repeats pieces[0]"),
-        ([NestPiece("", rect(1, 1))], {}, "pieces[0]: id must be a non-empty string, got ''"),
-        ([NestPiece("a", np.zeros((2, 2)))], {}, "pieces[0] ('a'): outer must be (n >= 3, 2), got (2, 2)"),
-        ([NestPiece("a", np.zeros((4, 2)))], {}, "pieces[0] ('a'): outline has no area"),
+        ([Piece("a", rect(1, 1)), Piece("a", rect(1, 1))], {}, "pieces[1]: id 'a' repeats pieces[0]"),
+        ([Piece("", rect(1, 1))], {}, "pieces[0]: id must be a non-empty string, got ''"),
+        ([Piece("a", np.zeros((2, 2)))], {}, "pieces[0] ('a'): outer must be (n >= 3, 2), got (2, 2)"),
+        ([Piece("a", np.zeros((4, 2)))], {}, "pieces[0] ('a'): outline has no area"),
         (
-            [NestPiece("a", rect(1, 1), (np.array([[0, 0], [1, np.inf], [1, 1.0]]),))],
+            [Piece("a", rect(1, 1), (np.array([[0, 0], [1, np.inf], [1, 1.0]]),))],
             {},
             "pieces[0] ('a'): holes[0] has non-finite coordinates",
         ),

@@ -1,1 +1,0 @@
-"""From validated specs to doit tasks, and running them."""

@@ -1,0 +1,1 @@
+"""From validated specs to doit tasks, and running them: load, plan, run, record."""

@@ -1,0 +1,201 @@
+"""Run planned tasks with doit and report them: a line per task, a bar, a summary."""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+from typing import IO, Any
+
+from tactilemake.engine import paths
+from tactilemake.engine.plan import PlannedTask, to_doit
+from tactilemake.engine.report import BuildReport, TaskReport
+
+
+class Reporter:
+    """doit reporter: records every task; prints each as it finishes."""
+
+    def __init__(self, stream: IO[str], total: int):
+        self.stream = stream
+        self.total = total
+        self.report = BuildReport()
+        self._start: dict[str, float] = {}
+        self._bar: Any = None
+        self._bar_task: Any = None
+
+    # doit calls these ------------------------------------------------------------------------------
+    def initialize(self, tasks, selected_tasks):
+        pass
+
+    def get_status(self, task):
+        pass
+
+    def execute_task(self, task):
+        self._start[task.name] = time.perf_counter()
+        if self._bar is None and self.stream.isatty():
+            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
+
+            self._bar = Progress(
+                TextColumn("building"),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TextColumn("{task.description}"),
+                transient=True,
+            )
+            self._bar.start()
+            self._bar_task = self._bar.add_task("", total=self.total, completed=len(self.report.tasks))
+        if self._bar is not None:
+            self._bar.update(self._bar_task, description=task.name)
+
+    def add_success(self, task):
+        self._done(task.name, "run")
+        for warning in (task.values or {}).get("warnings", ()):
+            self.say(warning)
+
+    def add_failure(self, task, fail):
+        from doit.exceptions import TaskFailed
+
+        message = fail.message if isinstance(fail, TaskFailed) else fail.get_msg()
+        self._done(task.name, "failed", message)
+
+    def skip_uptodate(self, task):
+        self.report.tasks.append(TaskReport(task.name, "up-to-date", 0.0))
+        self._advance()
+
+    def skip_ignore(self, task):
+        pass
+
+    def cleanup_error(self, exception):
+        self.say(f"cleanup error: {exception.get_msg()}")
+
+    def runtime_error(self, msg):
+        self.say(f"error: {msg}")
+
+    def teardown_task(self, task):
+        pass
+
+    def complete_run(self):
+        if self._bar is not None:
+            self._bar.stop()
+
+    # ---------------------------------------------------------------------------------------------
+    def _done(self, name: str, status: str, message: str = "") -> None:
+        seconds = time.perf_counter() - self._start.pop(name, time.perf_counter())
+        self.report.tasks.append(TaskReport(name, status, seconds, message))
+        word = "built " if status == "run" else "FAILED"
+        self.say(f"{word} {name} ({seconds:.2f} s)")
+        if message:
+            self.say(message.rstrip())
+        self._advance()
+
+    def _advance(self) -> None:
+        if self._bar is not None:
+            self._bar.update(self._bar_task, completed=len(self.report.tasks))
+
+    def say(self, text: str) -> None:
+        if self._bar is not None:
+            self._bar.console.print(text, markup=False, highlight=False)
+        else:
+            self.stream.write(text + "\n")
+            self.stream.flush()
+
+
+def _loader(tasks: list[PlannedTask], project: Path, reporter: Reporter, jobs: int):
+    from doit.cmd_base import TaskLoader2
+    from doit.loader import generate_tasks
+
+    class Loader(TaskLoader2):
+        def load_doit_config(self):
+            return {
+                "dep_file": str(paths.state_file(project)),
+                "backend": "json",
+                "reporter": reporter,
+                "verbosity": 0,
+                "num_process": jobs if jobs > 1 else 0,
+                "par_type": "process",
+                "check_file_uptodate": "md5",
+            }
+
+        def load_tasks(self, cmd, pos_args):
+            out = []
+            for task in tasks:
+                out.extend(generate_tasks(task.name, to_doit(task)))
+            return out
+
+    return Loader()
+
+
+def _drop_damaged_state(project: Path, reporter: Reporter) -> None:
+    """doit writes its state file in place: a build killed then leaves it truncated, and doit
+    would fail every later build. Forget it instead; every task reruns to the same bytes."""
+    import json
+
+    state = paths.state_file(project)
+    try:
+        if state.exists():
+            json.loads(state.read_text(encoding="utf-8"))
+    except ValueError:
+        state.unlink()
+        reporter.say(f"{state.relative_to(project)} was damaged (an interrupted build?); rebuilding all")
+
+
+def run_tasks(
+    tasks: list[PlannedTask], project: Path, *, jobs: int = 1, stream: IO[str] | None = None
+) -> BuildReport:
+    """Bring every task up to date; return what happened to each."""
+    from doit.doit_cmd import DoitMain
+
+    stream = stream or sys.stderr
+    paths.out_root(project).mkdir(parents=True, exist_ok=True)
+    reporter = Reporter(stream, len(tasks))
+    _drop_damaged_state(project, reporter)
+    if tasks:
+        DoitMain(_loader(tasks, project, reporter, jobs)).run(["run"])
+    # Tasks doit never reached (upstream failed) count as failed too.
+    seen = {t.name for t in reporter.report.tasks}
+    for task in tasks:
+        if task.name not in seen:
+            reporter.report.tasks.append(
+                TaskReport(task.name, "failed", 0.0, "not run: an upstream task failed")
+            )
+    return reporter.report
+
+
+def remove_unplanned(project: Path, spec_names: list[str], tasks: list[PlannedTask]) -> None:
+    """Folders under out/<spec>/ that no planned task writes (a renamed output, a stage a
+    recipe dropped) would keep outdated files: remove them."""
+    import shutil
+
+    planned = {Path(t.job.out) for t in tasks}
+    for name in spec_names:
+        root = paths.spec_dir(project, name)
+        cache = root / ".build"
+        for folder in [*root.glob("*"), *cache.glob("*")]:
+            if folder.is_dir() and folder != cache and folder not in planned:
+                shutil.rmtree(folder)
+
+
+def written_files(tasks: list[PlannedTask]) -> list[str]:
+    """Every file the tasks' targets hold now (the files inside folder targets too)."""
+    out = []
+    for task in tasks:
+        for target in task.targets:
+            if target.endswith("/"):
+                out += [str(p) for p in sorted(Path(target).rglob("*")) if p.is_file()]
+            else:
+                out.append(target)
+    return out
+
+
+def forget(tasks: list[PlannedTask], project: Path) -> None:
+    """Drop the tasks' records from doit's state, so their next build runs them."""
+    from doit.doit_cmd import DoitMain
+
+    if not tasks or not paths.state_file(project).exists():
+        return
+    reporter = Reporter(sys.stderr, 0)
+    import contextlib
+    import io
+
+    with contextlib.redirect_stdout(io.StringIO()):
+        DoitMain(_loader(tasks, project, reporter, 1)).run(["forget", *[t.name for t in tasks]])

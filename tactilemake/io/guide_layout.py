@@ -1,0 +1,376 @@
+"""Layout of an assembly-guide page: text metrics, the gluing-order list in columns, the
+drawing's scale and place, and where each piece's id goes. Pure: numbers in, positions out.
+
+Page coordinates are millimetres with y pointing down.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, NamedTuple
+
+import numpy as np
+
+from tactilemake.core.artifacts import Piece
+
+if TYPE_CHECKING:
+    from shapely.geometry import Point, Polygon
+    from shapely.geometry.base import BaseGeometry
+
+ROLES = ("main", "support")
+
+#: Page margin, mm.
+MARGIN_MM = 10.0
+#: Text heights on the printed page, mm; nothing is printed smaller than MIN_TEXT_MM.
+MIN_TEXT_MM = 3.0
+TEXT_MM = 3.2
+LABEL_MM = 3.5
+SUBTITLE_MM = 3.5
+LAYER_MM = 8.0
+TITLE_MM = 5.0
+HEADING_MM = 4.0
+#: Longest line of the gluing-order list before a bent piece's supports wrap, mm.
+ENTRY_MAX_MM = 72.0
+
+LEGEND = {
+    "below": "Layer below (already glued)",
+    "main": "Flat piece",
+    "support": "Support under a bent sheet",
+    "bent": "Bent sheet over its supports",
+}
+
+
+def check_pieces(pieces: Sequence[Piece], name: str) -> None:
+    seen: set[str] = set()
+    for i, p in enumerate(pieces):
+        where = f"{name}[{i}] ({p.id!r})"
+        if not isinstance(p.id, str) or not p.id:
+            raise ValueError(f"{name}[{i}]: id must be a non-empty string, got {p.id!r}")
+        if p.id in seen:
+            raise ValueError(f"{where}: duplicate id")
+        seen.add(p.id)
+        if p.role not in ROLES:
+            raise ValueError(f"{where}: role must be one of {ROLES}, got {p.role!r}")
+        for ring in (p.outer, *p.holes):
+            ring = np.asarray(ring)
+            if ring.ndim != 2 or ring.shape[1] != 2 or ring.shape[0] < 3:
+                raise ValueError(f"{where}: rings must be (n >= 3, 2) arrays, got shape {ring.shape}")
+            if not np.isfinite(ring).all():
+                raise ValueError(f"{where}: ring has non-finite coordinates")
+        if p.supports and not p.bent:
+            raise ValueError(f"{where}: only a bent piece has supports, got supports={p.supports}")
+        if len(set(p.supports)) != len(p.supports):
+            raise ValueError(f"{where}: a support is named twice in supports={p.supports}")
+        if p.id in p.supports:
+            raise ValueError(f"{where}: a piece cannot support itself, got supports={p.supports}")
+
+
+def check_order(pieces: Sequence[Piece], order: Sequence[str]) -> None:
+    ids = [p.id for p in pieces]
+    missing = [i for i in ids if i not in order]
+    extra = [o for o in order if o not in ids]
+    if missing or extra or len(order) != len(ids):
+        dup = sorted({o for o in order if list(order).count(o) > 1})
+        raise ValueError(f"order must list every piece once: missing {missing}, unknown {extra}, twice {dup}")
+    pos = {pid: k for k, pid in enumerate(order)}
+    for p in pieces:
+        for s in p.supports:
+            if s in pos and pos[s] > pos[p.id]:
+                raise ValueError(f"order: bent piece {p.id!r} comes before its support {s!r}")
+
+
+def text_width(text: str, size_mm: float, *, bold: bool = False) -> float:
+    """Advance width of ``text`` in DejaVu Sans, among the widest sans-serif fonts, rounded up."""
+    em = 0.0
+    for ch in text:
+        if ch in ".,:;!|'ijl ":
+            em += 0.32
+        elif ch in "frt()*":
+            em += 0.44
+        elif ch in "mwMW":
+            em += 0.98
+        elif ch.isupper():
+            em += 0.75
+        elif ch.isdigit():
+            em += 0.64
+        else:
+            em += 0.62
+    return em * size_mm * (1.12 if bold else 1.0)
+
+
+def shorten(text: str, size_mm: float, max_mm: float) -> str:
+    """``text``, cut short with an ellipsis if it is wider than ``max_mm``."""
+    if text_width(text, size_mm) <= max_mm:
+        return text
+    while text and text_width(text + "…", size_mm) > max_mm:
+        text = text[:-1]
+    return text.rstrip() + "…"
+
+
+# ---------------------------------------------------------------------------------------------------
+# The gluing-order list and legend, laid out in columns
+
+
+@dataclass(frozen=True)
+class Row:
+    kind: str  # "legend", "heading" or "entry"
+    height: float
+    width: float
+    piece_kind: str = ""
+    number: str = ""
+    pid: str = ""
+    lines: tuple[str, ...] = ()  # entries: the first line starts with ``pid``, printed bold
+
+
+LINE_MM = TEXT_MM * 1.5
+NUMBER_MM = 7.5  # room for "99." before an entry's swatch
+ENTRY_TEXT_X = NUMBER_MM + 5.5
+
+
+STAR = " *"  # after the entry of a piece whose id is not in the drawing
+NOTE = "* too small to label in the drawing"
+
+
+def _entry_lines(p: Piece, carried_by: list[str], unlabelled: bool) -> tuple[str, ...]:
+    if p.bent and p.supports:
+        words = [f"{p.id} bent over"] + [f"{s}," for s in p.supports[:-1]] + [p.supports[-1]]
+    elif p.bent:
+        words = [f"{p.id} bent"]
+    elif p.role == "support" and carried_by:
+        words = [f"{p.id} support under"] + [f"{c}," for c in carried_by[:-1]] + [carried_by[-1]]
+    elif p.role == "support":
+        words = [f"{p.id} support"]
+    else:
+        words = [p.id]
+    # Wrapped as if starred, so that an entry takes the same room with or without its star.
+    words[-1] += STAR
+    lines: list[str] = []
+    for w in words:
+        if lines and text_width(f"{lines[-1]} {w}", TEXT_MM) <= ENTRY_MAX_MM - ENTRY_TEXT_X:
+            lines[-1] = f"{lines[-1]} {w}"
+        else:
+            lines.append(w)
+    if not unlabelled:
+        lines[-1] = lines[-1].removesuffix(STAR)
+    return tuple(lines)
+
+
+def panel_rows(
+    pieces: Sequence[Piece], order: Sequence[str], kinds: Sequence[str], unlabelled: set[str] | None
+) -> list[Row]:
+    """Legend, heading and one entry per piece.
+
+    ``unlabelled`` None lays out for the worst case: the sizes are never smaller than for any set
+    of ids left out of the drawing, so a layout made with None fits the final rows.
+    """
+    rows = [
+        Row("legend", 6.0, 10.0 + text_width(LEGEND[k], TEXT_MM), piece_kind=k, lines=(LEGEND[k],))
+        for k in kinds
+    ]
+    # Under the heading, a line explains the stars. The layout has room for it; it goes, and
+    # the column grows shorter, when every id is in the drawing.
+    note = NOTE if unlabelled is None or unlabelled else ""
+    head_w = max(text_width("Gluing order", HEADING_MM, bold=True), text_width(NOTE, TEXT_MM))
+    head_h = (9.0 if rows else 6.5) + (LINE_MM if note else 0.0)
+    rows.append(Row("heading", head_h, head_w, lines=(note,)))
+    by_id = {p.id: p for p in pieces}
+    carried_by: dict[str, list[str]] = {pid: [] for pid in order}
+    for pid in order:
+        for s in by_id[pid].supports:
+            if s in carried_by:
+                carried_by[s].append(pid)
+    for n, pid in enumerate(order, start=1):
+        p = by_id[pid]
+        lines = _entry_lines(p, carried_by[pid], unlabelled is not None and pid in unlabelled)
+        starred = (*lines[:-1], lines[-1].removesuffix(STAR) + STAR)
+        width = ENTRY_TEXT_X + max(text_width(t, TEXT_MM, bold=(i == 0)) for i, t in enumerate(starred))
+        rows.append(Row("entry", LINE_MM * len(lines), width, p.kind, f"{n}.", pid, lines))
+    return rows
+
+
+def columns(rows: Sequence[Row], max_h: float) -> list[list[Row]]:
+    """Rows flowed into columns at most ``max_h`` tall; a heading stays with the row after it."""
+    cols: list[list[Row]] = [[]]
+    used = 0.0
+    for i, r in enumerate(rows):
+        need = r.height + (rows[i + 1].height if r.kind == "heading" and i + 1 < len(rows) else 0.0)
+        if cols[-1] and used + need > max_h:
+            cols.append([])
+            used = 0.0
+        cols[-1].append(r)
+        used += r.height
+    return cols
+
+
+COLUMN_GAP_MM = 6.0
+
+
+def columns_width(cols: Sequence[Sequence[Row]]) -> float:
+    return sum(max(r.width for r in c) for c in cols) + COLUMN_GAP_MM * (len(cols) - 1)
+
+
+class Layout(NamedTuple):
+    cols: list[list[Row]]
+    panel_xy: tuple[float, float]  # top-left corner of the list, page mm
+    draw: tuple[float, float, float, float]  # box the drawing may use: x0, y0, x1, y1
+    scale: float  # page mm per diagram mm
+    origin: tuple[float, float]  # where the diagram's (0, 0) goes on the page
+
+
+def layout(
+    rows: Sequence[Row],
+    content: tuple[float, float, float, float],
+    width_mm: float,
+    height_mm: float,
+    *,
+    prefer_side: bool,
+) -> Layout | None:
+    """The list beside or below the drawing, whichever draws the diagram larger.
+
+    Returns the columns, the list's top-left corner, the drawing's box, its scale and its
+    top-left corner on the page; None when the list leaves no room to draw.
+    """
+    x0, y0, x1, y1 = content
+    gap = 8.0
+    options: list[tuple[bool, list[list[Row]]]] = [(True, columns(rows, y1 - y0))]
+    # Below the drawing, the first column holds at least the legend, the heading and one entry.
+    first = next((i for i, r in enumerate(rows) if r.kind == "entry"), len(rows) - 1)
+    max_h = max(max(r.height for r in rows), sum(r.height for r in rows[: first + 1]))
+    while max_h <= 0.75 * (y1 - y0):
+        cols = columns(rows, max_h)
+        if columns_width(cols) <= x1 - x0:
+            options.append((False, cols))
+        max_h += 5.0
+    options.sort(key=lambda o: o[0] != prefer_side)  # stable: ties go to the preferred side
+    best: Layout | None = None
+    for side, cols in options:
+        # Beside: the list at the right margin. Below: right under the drawing (placed later).
+        panel_w = columns_width(cols) if side else 0.0
+        panel_h = 0.0 if side else max(sum(r.height for r in c) for c in cols)
+        draw = (x0, y0, x1 - panel_w - gap * side, y1 - panel_h - gap * (not side))
+        dw, dh = draw[2] - draw[0], draw[3] - draw[1]
+        if dw < 40 or dh < 40:
+            continue
+        s = min(dw / width_mm, dh / height_mm)
+        if best is not None and s <= best.scale * 1.02:  # only a clearly larger drawing wins
+            continue
+        ox, oy = draw[0] + 0.5 * (dw - s * width_mm), draw[1]
+        panel_xy = (x1 - panel_w, y0) if side else (x0, oy + s * height_mm + gap)
+        best = Layout(cols, panel_xy, draw, s, (ox, oy))
+    return best
+
+
+# ---------------------------------------------------------------------------------------------------
+# Piece labels: inside the piece when the id fits, else beside it on a leader line
+
+
+def polygon(rings: Sequence[np.ndarray]) -> BaseGeometry:
+    import shapely
+    from shapely.geometry import Polygon
+
+    poly = Polygon(rings[0], list(rings[1:]))
+    return poly if poly.is_valid else shapely.make_valid(poly)
+
+
+def _largestpolygon(geom: BaseGeometry) -> Polygon | None:
+    from shapely.geometry import Polygon
+
+    if isinstance(geom, Polygon):
+        return geom if not geom.is_empty else None
+    polys = [g for g in getattr(geom, "geoms", ()) if isinstance(g, Polygon) and not g.is_empty]
+    if not polys:
+        subs = [_largestpolygon(g) for g in getattr(geom, "geoms", ())]
+        polys = [p for p in subs if p is not None]
+    return max(polys, key=lambda g: g.area) if polys else None
+
+
+def label_box(cx: float, cy: float, text: str, size: float) -> BaseGeometry:
+    from shapely.geometry import box
+
+    half_w = 0.5 * text_width(text, size, bold=True) + 0.5
+    half_h = 0.5 * size + 0.45
+    return box(cx - half_w, cy - half_h, cx + half_w, cy + half_h)
+
+
+@dataclass(frozen=True)
+class PageLabel:
+    pid: str
+    x: float
+    y: float  # centre of the text box, page mm
+    size: float
+    anchor: tuple[float, float] | None = None  # start of the leader line, inside the piece
+
+
+def place_labels(
+    polys: dict[str, BaseGeometry],
+    order: Sequence[str],
+    preferred: dict[str, tuple[float, float] | None],
+    covers: dict[str, BaseGeometry],
+    area: tuple[float, float, float, float],
+) -> dict[str, PageLabel]:
+    """Where each id goes; a piece left out has no room in it or anywhere near it.
+
+    Ids go inside their pieces first; only then do the pieces too small for theirs get a label
+    outside, on a leader line, in the emptiest spot nearby.
+    """
+    import shapely
+    from shapely.geometry import LineString, Point, box
+    from shapely.ops import nearest_points, polylabel, unary_union
+
+    placed: list[BaseGeometry] = []
+    labels: dict[str, PageLabel] = {}
+    centres: dict[str, Point] = {}
+    for pid in order:
+        geom = polys[pid]
+        main = _largestpolygon(geom)
+        if main is None:
+            continue
+        centres[pid] = polylabel(main, tolerance=0.05)
+        spots: list[Point] = [main.centroid, centres[pid], main.representative_point()]
+        free = _largestpolygon(geom.difference(covers[pid])) if pid in covers else None
+        if free is not None:  # a bent sheet's id goes where no support shows through
+            spots = [polylabel(free, tolerance=0.05), free.centroid, *spots]
+        if preferred[pid] is not None:
+            spots.insert(0, Point(*preferred[pid]))
+        fits = (
+            (spot, size, b)
+            for size in (LABEL_MM, MIN_TEXT_MM)
+            for spot in spots
+            if geom.contains(b := label_box(spot.x, spot.y, pid, size))
+            and not any(b.intersects(o) for o in placed)
+        )
+        if (fit := next(fits, None)) is not None:
+            labels[pid] = PageLabel(pid, fit[0].x, fit[0].y, fit[1])
+            placed.append(fit[2])
+
+    layer = unary_union(list(polys.values()))
+    bounds = box(*area)
+    leaders: list[BaseGeometry] = []
+    for pid in order:
+        if pid in labels or pid not in centres:
+            continue
+        centre = centres[pid]
+        reach = math.sqrt(polys[pid].area / math.pi)
+        best: tuple[float, float, float, BaseGeometry, BaseGeometry] | None = None
+        for r in (6.0, 10.0, 15.0, 22.0):
+            for k in range(16):
+                a = math.tau * k / 16
+                cx, cy = centre.x + (reach + r) * math.cos(a), centre.y + (reach + r) * math.sin(a)
+                b = label_box(cx, cy, pid, LABEL_MM)
+                if not bounds.contains(b) or any(b.intersects(o) for o in placed):
+                    continue
+                line = LineString([centre, nearest_points(b.exterior, centre)[0]])
+                if any(line.intersects(o) for o in placed) or any(line.intersects(o) for o in leaders):
+                    continue  # a leader that crosses a label or another leader misleads
+                # Covering other pieces costs more than a longer leader line.
+                # clip_by_rect is far cheaper than a general intersection for a box.
+                cost = shapely.clip_by_rect(layer, *b.bounds).area / b.area * 50.0 + r
+                if best is None or cost < best[0]:
+                    best = (cost, cx, cy, b, line)
+        if best is not None:
+            labels[pid] = PageLabel(pid, best[1], best[2], LABEL_MM, anchor=(centre.x, centre.y))
+            placed.append(best[3])
+            leaders.append(best[4])
+    return labels

@@ -1,0 +1,174 @@
+"""The stage interface, and what one task's run gets: a Job (plain data, made by the planner)
+and a TaskContext (made where the task runs).
+
+A stage is a module that declares, at module level:
+
+    NAME         the stage name recipes use ("heights")
+    DOC          one line for ``tactilemake graph``
+    READS        the artifact types it reads, in the order ``run`` takes them
+    MAKES        the artifact type it makes (None for a writer of output files)
+    TARGETS      a writer's files and folders ("sheets/"), relative to its output folder
+    FORMATS      the formats a writer can be asked for (first: the default)
+    Params       its frozen parameter model (pydantic), with units in the names
+    SPEC_FIELDS  top-level spec fields it reads, name -> (type, default); see speclang.areas
+    REQUIRES     of those, the ones a spec must give when an output uses the stage
+    values(spec) the spec values it depends on (they enter its up-to-date key)
+    files(spec)  input files named by the spec (absolute); their contents enter its key
+    check(spec)  problems that need the whole spec but no input file: [InputProblem]
+    run(ctx, params, *inputs) -> the artifact it makes, or None
+
+plus, optionally, ``validate(spec)`` for checks that read the input files (``tactilemake
+validate``). A module missing something gets the defaults of :data:`DEFAULTS`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import ModuleType
+from typing import Any, Protocol
+
+from tactilemake import __version__
+from tactilemake.core.artifact import Artifact
+from tactilemake.core.digest import digest
+from tactilemake.core.errors import AreaProblem, DrawingProblem, InputProblem, RelationProblem, ScaleProblem
+from tactilemake.core.files import write_bytes, write_text
+
+
+class Stage(Protocol):
+    """What the planner needs of a stage module (see the module docstring)."""
+
+    NAME: str
+    DOC: str
+    READS: tuple[type[Artifact], ...]
+    MAKES: type[Artifact] | None
+    TARGETS: tuple[str, ...]
+    FORMATS: tuple[str, ...]
+    Params: type[Any]
+    SPEC_FIELDS: dict[str, tuple[Any, Any]]
+    REQUIRES: tuple[str, ...]
+
+    def values(self, spec: Any) -> Any: ...
+    def files(self, spec: Any) -> list[Path]: ...
+    def check(self, spec: Any) -> list[InputProblem]: ...
+    def run(self, ctx: TaskContext, params: Any, /, *inputs: Any) -> Artifact | None: ...
+
+
+def _none(spec: Any) -> None:
+    return None
+
+
+def _nothing(spec: Any) -> list[Any]:
+    return []
+
+
+#: What a stage module may leave out.
+DEFAULTS: dict[str, Any] = {
+    "READS": (),
+    "MAKES": None,
+    "TARGETS": (),
+    "FORMATS": (),
+    "SPEC_FIELDS": {},
+    "REQUIRES": (),
+    "values": _none,
+    "files": _nothing,
+    "check": _nothing,
+    "validate": _nothing,
+}
+
+
+def complete(module: ModuleType) -> Stage:
+    """Fill in the defaults a stage module left out."""
+    for key, value in DEFAULTS.items():
+        if not hasattr(module, key):
+            setattr(module, key, value)
+    return module  # type: ignore[return-value]
+
+
+@dataclass(frozen=True)
+class Job:
+    """Everything one task's run needs, as plain picklable data."""
+
+    task: str  # "madonna:areas"
+    stage: str
+    spec: str  # spec name
+    spec_file: str  # as shown in messages
+    lines: dict[str, int]  # spec field -> line, to point errors back into the spec
+    params: Any  # the stage's Params instance
+    values: Any  # the spec values the stage reads
+    files: tuple[str, ...]  # absolute input files named by the spec
+    inputs: tuple[str, ...]  # folders of the artifacts it reads, in READS order (absolute)
+    out: str  # this task's folder (absolute)
+    config_key: str  # hash of this stage's and its upstream stages' configuration
+    format: str | None = None  # the file format the recipe asks of a writer
+    kind: str = ""  # the output kind (recipe) this task was planned for
+    drawing_field: str = "source"  # the spec field a DrawingProblem points at
+
+    def key(self, upstream_keys: list[str] = (), file_digests: list[str] = ()) -> str:  # type: ignore[assignment]
+        """Hash of everything the output depends on: configuration and input contents."""
+        return digest([__version__, self.config_key, list(upstream_keys), list(file_digests)])
+
+
+@dataclass
+class TaskContext:
+    """A running task: its job, the inputs hash, and the remarks and files it writes."""
+
+    job: Job
+    key: str  # inputs hash: configuration, code and every input's content
+    remarks: list[tuple[str, str]] = field(default_factory=list)  # ("warning" | "note", text)
+    written: list[str] = field(default_factory=list)  # files written, relative to the folder
+
+    @property
+    def out(self) -> Path:
+        return Path(self.job.out)
+
+    @property
+    def values(self) -> Any:
+        return self.job.values
+
+    def metadata(self) -> dict[str, str]:
+        """What every output file records about the build that made it."""
+        return {
+            "spec": self.job.spec,
+            "task": self.job.task,
+            "generator": f"tactilemake {__version__}",
+            "inputs-sha256": self.key,
+        }
+
+    def warn(self, text: str) -> None:
+        self.remarks.append(("warning", text))
+
+    def note(self, text: str) -> None:
+        self.remarks.append(("note", text))
+
+    def write_text(self, rel: str, text: str) -> None:
+        write_text(self.out / rel, text)
+        self.written.append(rel)
+
+    def write_bytes(self, rel: str, data: bytes) -> None:
+        write_bytes(self.out / rel, data)
+        self.written.append(rel)
+
+    def prune(self, folder: str) -> None:
+        """Delete what an earlier build left in ``folder`` and this run did not write: fewer
+        layers or sheets now must not leave old files that someone could cut."""
+        path = self.out / folder
+        if not path.is_dir():
+            return
+        mine = {Path(w).name for w in self.written if Path(w).parent == Path(folder)}
+        for entry in path.iterdir():
+            if entry.name not in mine and entry.is_file() and not entry.is_symlink():
+                entry.unlink()
+
+
+def spec_field(problem: InputProblem, drawing_field: str = "source") -> str:
+    """The spec field an input problem comes from; ``drawing_field`` is the source's drawing."""
+    if isinstance(problem, AreaProblem):
+        return f"areas.{problem.area}" + (f".{problem.part}" if problem.part else "")
+    if isinstance(problem, RelationProblem):
+        return "depth" if problem.index is None else f"depth[{problem.index}]"
+    if isinstance(problem, ScaleProblem):
+        return "width_mm"
+    if isinstance(problem, DrawingProblem):
+        return drawing_field
+    return ""

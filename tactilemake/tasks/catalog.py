@@ -1,0 +1,61 @@
+"""The stages recipes can name: tactilemake's own, and those installed packages add.
+
+A recipe names stages from here only; a spec or a recipe never names code. An installed
+package adds stages through the entry-point group ``tactilemake.stages``, each entry naming a
+stage module. Importing the catalog imports the stage modules, which import nothing heavy.
+"""
+
+from __future__ import annotations
+
+import importlib
+from functools import lru_cache
+from typing import Any
+
+from tactilemake.core.errors import TactileError
+from tactilemake.tasks.base import Stage, complete
+
+#: tactilemake's own stage modules. A new stage is a module in tactilemake/tasks/ and a line here.
+MODULES = (
+    "tactilemake.tasks.areas",
+    "tactilemake.tasks.heights",
+    "tactilemake.tasks.relief",
+    "tactilemake.tasks.layers",
+    "tactilemake.tasks.nest",
+    "tactilemake.tasks.sheets",
+    "tactilemake.tasks.layer_svgs",
+    "tactilemake.tasks.guide",
+    "tactilemake.tasks.preview",
+    "tactilemake.tasks.manifest",
+)
+ENTRY_POINTS = "tactilemake.stages"
+
+
+def _installed() -> list[str]:
+    from importlib.metadata import entry_points
+
+    return [ep.value for ep in entry_points(group=ENTRY_POINTS)]
+
+
+@lru_cache(maxsize=1)
+def catalog() -> dict[str, Stage]:
+    """Stage name -> stage module."""
+    stages: dict[str, Stage] = {}
+    for name in (*MODULES, *_installed()):
+        module = complete(importlib.import_module(name))
+        if module.NAME in stages:
+            raise TactileError(
+                f"two stage modules are called {module.NAME!r}: {stages[module.NAME].__name__}, {name}"
+            )
+        stages[module.NAME] = module
+    return stages
+
+
+def spec_fields() -> dict[str, tuple[Any, Any]]:
+    """The top-level spec fields the stages declare; two declarations of one name must agree."""
+    fields: dict[str, tuple[Any, Any]] = {}
+    for stage in catalog().values():
+        for name, spec in stage.SPEC_FIELDS.items():
+            if name in fields and fields[name] is not spec:
+                raise TactileError(f"stage {stage.NAME!r} declares spec field {name!r} differently")
+            fields[name] = spec
+    return fields

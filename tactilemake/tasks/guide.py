@@ -1,0 +1,63 @@
+"""Writer ``guide``: the assembly guide, a page per layer (SVG) and all pages as one PDF."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from tactilemake.core.artifacts import LayerSet, Piece
+from tactilemake.speclang.model import PositiveMM, StageParams
+from tactilemake.tasks.base import TaskContext
+from tactilemake.tasks.layer_svgs import title_values
+
+NAME = "guide"
+DOC = "assembly guide: a page per layer (SVG, and all pages as one PDF) with the gluing order"
+READS = (LayerSet,)
+TARGETS = ("guide/", "guide.pdf")
+FORMATS = ("pdf",)
+
+
+class Params(StageParams):
+    #: A4 landscape.
+    page_width_mm: PositiveMM = 297.0
+    page_height_mm: PositiveMM = 210.0
+
+
+def values(spec: Any) -> dict[str, Any]:
+    return title_values(spec)
+
+
+def run(ctx: TaskContext, params: Params, layers: LayerSet) -> None:
+    from tactilemake.io.guide import guide_page_svg
+    from tactilemake.io.pdf import pages_pdf
+
+    by_id = {p.id: p for p in layers.pieces}
+    position = {pid: i for i, pid in enumerate(layers.order)}
+
+    def page_of(p: Piece) -> int:
+        # A bent sheet goes on the page where its last support is glued.
+        return max([p.layer, *(by_id[s].layer for s in p.supports)])
+
+    pages: dict[int, list[Piece]] = {}
+    for p in layers.pieces:
+        pages.setdefault(page_of(p), []).append(p)
+    svgs = []
+    for level in sorted(pages):
+        here = sorted(pages[level], key=lambda p: position[p.id])
+        svg = guide_page_svg(
+            title=ctx.values["title"],
+            layer=level,
+            width_mm=layers.width_mm,
+            height_mm=layers.height_mm,
+            below=[p for p in layers.pieces if p.role == "main" and page_of(p) == level - 1],
+            pieces=here,
+            order=[p.id for p in here],
+            page_mm=(params.page_width_mm, params.page_height_mm),
+            metadata={**ctx.metadata(), "layer": str(level)},
+        )
+        ctx.write_text(f"guide/layer-{level:02d}.svg", svg)
+        svgs.append(svg)
+    ctx.prune("guide")
+    subject = f"spec {ctx.job.spec}, inputs-sha256 {ctx.key}"
+    ctx.write_bytes(
+        "guide.pdf", pages_pdf(svgs, title=f"{ctx.values['title']}: assembly guide", subject=subject)
+    )

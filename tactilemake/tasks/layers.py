@@ -1,0 +1,98 @@
+"""Stage ``layers``: the height map -> main and support layers as pieces to cut (Algorithm 1),
+their gluing order, and the check that the layers stacked again give back the relief."""
+
+from __future__ import annotations
+
+import dataclasses
+
+from tactilemake.core.artifacts import AreaMap, BendGroup, Heights, LayerSet, Relief, UnnamedArea
+from tactilemake.core.constants import STACK_EPS
+from tactilemake.core.errors import StageError
+from tactilemake.speclang.model import PositiveMM, StageParams
+from tactilemake.tasks.base import TaskContext
+
+NAME = "layers"
+DOC = "height map -> main and support layers, cut outlines in mm, gluing order"
+READS = (AreaMap, Heights, Relief)
+MAKES = LayerSet
+
+#: Pieces smaller than this (mm2) are hard to pick up, glue and tell apart.
+SMALL_PIECE_MM2 = 10.0
+
+
+class Params(StageParams):
+    #: Cut paths stay within this of the smoothed outline.
+    simplify_mm: PositiveMM = 0.05
+    #: Height of engraved piece numbers (smaller in narrow pieces).
+    label_mm: PositiveMM = 4.0
+
+
+def _ids(ids: list[str], most: int = 8) -> str:
+    return ", ".join(ids[:most]) + (f" and {len(ids) - most} more" if len(ids) > most else "")
+
+
+def run(ctx: TaskContext, params: Params, areas: AreaMap, heights: Heights, relief: Relief) -> LayerSet:
+    import numpy as np
+
+    from tactilemake.stages.assembly import plan_assembly
+    from tactilemake.stages.layers import extract_layers
+
+    surface = relief.surface
+    labels = areas.labels
+    is_bend, group = areas.bend_arrays()
+    result = extract_layers(
+        labels,
+        surface,
+        areas.height_table(heights.heights),
+        is_bend=is_bend,
+        group=group,
+        cut=areas.cut,
+        pixel_mm=areas.pixel_mm,
+        simplify_mm=params.simplify_mm,
+        label_mm=params.label_mm,
+        names=areas.names,
+    )
+    assembly = plan_assembly(result.pieces, result.stacks)
+    # Built-in verification: the stacked layers must give back the solved relief.
+    err = np.abs(result.top - (surface + 1))
+    bend_px = is_bend[labels]
+    flat_err = float(err[~bend_px].max()) if (~bend_px).any() else 0.0
+    bend_err = float(err[bend_px].max()) if bend_px.any() else 0.0
+    if flat_err > 0 or bend_err > 1 or assembly.max_overlap > STACK_EPS or assembly.max_gap >= 1:
+        raise StageError(
+            ctx.job.task,
+            f"re-stacking the layers does not reproduce the relief (flat error "
+            f"{flat_err}, bend error {bend_err:.3f}, overlap {assembly.max_overlap:.3f}, "
+            f"gap {assembly.max_gap:.3f} layers); this is a bug, please report it",
+        )
+    names = ["(border)", *areas.names]
+    pieces = tuple(dataclasses.replace(p, supports=assembly.supports.get(p.id, ())) for p in result.pieces)
+    small = [p.id for p in pieces if p.area_mm2 < SMALL_PIECE_MM2]
+    if small:
+        ctx.warn(
+            f"{len(small)} piece{'s' * (len(small) > 1)} smaller than "
+            f"{SMALL_PIECE_MM2:g} mm2, hard to handle: {_ids(small)}; merge or enlarge their areas"
+        )
+    bare = [p.id for p in pieces if p.label is None]
+    if bare:
+        ctx.note(
+            f"{len(bare)} of {len(pieces)} pieces get no engraved number, because no "
+            f"layer above would hide it from the visitor's fingers: {_ids(bare)}; the assembly "
+            "guide shows where each goes"
+        )
+    return LayerSet(
+        width_mm=areas.width_mm,
+        height_mm=areas.height_mm,
+        pieces=pieces,
+        order=tuple(assembly.order),
+        bend_groups=tuple(
+            BendGroup(tuple(names[k] for k in g.labels), g.base, tuple(g.candidates)) for g in result.groups
+        ),
+        verify={
+            "flat_max_error_layers": flat_err,
+            "bend_max_error_layers": round(bend_err, 6),
+            "max_gap_layers": round(assembly.max_gap, 4),
+            "max_overlap_layers": round(assembly.max_overlap, 6),
+        },
+        unnamed=tuple(UnnamedArea(a.name, a.at_mm, a.area_mm2) for a in areas.table if a.at_mm is not None),
+    )
