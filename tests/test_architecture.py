@@ -21,7 +21,17 @@ from pathlib import Path
 import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "tactilemake"
-RANK = {"core": 0, "stages": 1, "io": 1, "speclang": 1, "tasks": 2, "recipes": 3, "engine": 4, "api": 5, "cli": 6}
+RANK = {
+    "core": 0,
+    "stages": 1,
+    "io": 1,
+    "speclang": 1,
+    "tasks": 2,
+    "recipes": 3,
+    "engine": 4,
+    "api": 5,
+    "cli": 6,
+}
 RANK["__main__"] = 7
 
 

@@ -19,6 +19,7 @@ from tactilemake.core.artifacts import Label, Piece
 from tactilemake.core.constants import MIN_CONTACT_MM
 from tactilemake.core.errors import RelationProblem
 from tactilemake.core.pixels import FOUR
+from tactilemake.core.strokefont import text_width
 from tactilemake.core.unionfind import UnionFind
 from tactilemake.stages.outlines import label_spot, trace_rings, trace_slits
 
@@ -30,7 +31,6 @@ MIN_PART_MM2 = 4.0
 #: Heights within this many layers of a sheet's level count as reaching it (float rounding).
 LIFT_EPS = 1e-4
 MIN_LABEL_FRACTION = 0.4  # narrowest label, relative to the requested size, before none is engraved
-CHAR_WIDTH = 0.75  # width of one engraved character relative to its height
 
 
 @dataclass(frozen=True)
@@ -431,7 +431,8 @@ def _cut(plab, local, labels, covered, level, role, pixel_mm, simplify_mm, label
                 )
             )
         text = f"{prefix}.{k}"
-        need = 0.5 * (label_mm / pixel_mm) * max(1.0, CHAR_WIDTH * len(text)) + 1
+        # Room for the number as the stroke font draws it: half its longer side, plus a pixel.
+        need = 0.5 * (label_mm / pixel_mm) * max(1.0, text_width(text, 1.0)) + 1
         spot, radius = label_spot(inside, covered[rs, cs], need)
         size = label_mm * min(1.0, radius / need) if spot is not None else 0.0
         if size < MIN_LABEL_FRACTION * label_mm:

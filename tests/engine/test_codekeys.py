@@ -58,7 +58,9 @@ def rebuilt(cli, project) -> list[str]:
         ("core/artifacts.py", TASKS),
     ],
 )
-def test_editing_code_reruns_exactly_the_tasks_that_run_it_and_their_downstream(cli, project, edited, file, reruns):
+def test_editing_code_reruns_exactly_the_tasks_that_run_it_and_their_downstream(
+    cli, project, edited, file, reruns
+):
     assert cli("-C", str(project.root), "build").code == 0
     edited(file)
     assert rebuilt(cli, project) == reruns
