@@ -24,7 +24,8 @@ def atomic_open(path: Path, mode: str = "wb") -> Iterator[IO[Any]]:
         stale.unlink(missing_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}{TMP_SUFFIX}")
     try:
-        with open(tmp, mode, **({} if "b" in mode else {"encoding": "utf-8", "newline": "\n"})) as f:
+        text = {} if "b" in mode else {"encoding": "utf-8", "newline": "\n"}
+        with open(tmp, mode, **text) as f:  # type: ignore[call-overload]
             yield f
             f.flush()
             if os.environ.get(NO_FSYNC_ENV) != "1":

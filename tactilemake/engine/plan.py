@@ -22,7 +22,7 @@ from tactilemake.recipes import RecipeSet
 from tactilemake.speclang.model import SpecFile
 from tactilemake.speclang.sources import kind_of
 from tactilemake.tasks.base import Job
-from tactilemake.tasks.catalog import catalog
+from tactilemake.tasks.catalog import catalog, module_name
 
 
 @dataclass(frozen=True)
@@ -55,7 +55,7 @@ def plan_spec(spec: SpecFile, recipes: RecipeSet) -> list[PlannedTask]:
             writer = info.MAKES is None
             config = {
                 "stage": info.NAME,
-                "code": code_key(info.__name__),  # type: ignore[attr-defined]
+                "code": code_key(module_name(info)),
                 "format": step.format,
                 "params": params.model_dump(mode="json"),
                 "values": values,

@@ -13,7 +13,7 @@ from tactilemake.speclang.model import SpecFile
 from tactilemake.speclang.problems import Problem
 from tactilemake.speclang.sources import kind_of
 from tactilemake.speclang.yamlfile import format_loc
-from tactilemake.tasks.base import spec_field
+from tactilemake.tasks.base import Stage, spec_field
 from tactilemake.tasks.catalog import catalog
 
 
@@ -29,7 +29,9 @@ def load_one(path: Path, project: Path, recipes: RecipeSet) -> SpecFile:
     model = spec.model
     stages = catalog()
     source = kind_of(model.source).KEY
-    outputs, seen, used = [], {}, {}
+    outputs = []
+    seen: dict[str, int] = {}
+    used: dict[str, Stage] = {}
     for i, out in enumerate(model.outputs):
         loc = ("outputs", i)
         if out.folder in seen:

@@ -99,7 +99,7 @@ def read_png_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
             if im.mode in ("RGBA", "LA", "PA") or "transparency" in im.info:
                 # Transparent pixels count as white paper, whatever colour they store.
                 white = Image.new("RGBA", im.size, (255, 255, 255, 255))
-                im = Image.alpha_composite(white, im.convert("RGBA"))
+                im = Image.alpha_composite(white, im.convert("RGBA"))  # type: ignore[assignment]
             if im.mode in ("1", "L", "I", "I;16", "F"):
                 state = np.where(np.asarray(im.convert("L")) < 128, BORDER, FLAT).astype(np.uint8)
             else:

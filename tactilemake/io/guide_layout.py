@@ -274,14 +274,14 @@ def polygon(rings: Sequence[np.ndarray]) -> BaseGeometry:
     return poly if poly.is_valid else shapely.make_valid(poly)
 
 
-def _largestpolygon(geom: BaseGeometry) -> Polygon | None:
+def _largest_polygon(geom: BaseGeometry) -> Polygon | None:
     from shapely.geometry import Polygon
 
     if isinstance(geom, Polygon):
         return geom if not geom.is_empty else None
     polys = [g for g in getattr(geom, "geoms", ()) if isinstance(g, Polygon) and not g.is_empty]
     if not polys:
-        subs = [_largestpolygon(g) for g in getattr(geom, "geoms", ())]
+        subs = [_largest_polygon(g) for g in getattr(geom, "geoms", ())]
         polys = [p for p in subs if p is not None]
     return max(polys, key=lambda g: g.area) if polys else None
 
@@ -324,16 +324,16 @@ def place_labels(
     centres: dict[str, Point] = {}
     for pid in order:
         geom = polys[pid]
-        main = _largestpolygon(geom)
+        main = _largest_polygon(geom)
         if main is None:
             continue
         centres[pid] = polylabel(main, tolerance=0.05)
         spots: list[Point] = [main.centroid, centres[pid], main.representative_point()]
-        free = _largestpolygon(geom.difference(covers[pid])) if pid in covers else None
+        free = _largest_polygon(geom.difference(covers[pid])) if pid in covers else None
         if free is not None:  # a bent sheet's id goes where no support shows through
             spots = [polylabel(free, tolerance=0.05), free.centroid, *spots]
         if preferred[pid] is not None:
-            spots.insert(0, Point(*preferred[pid]))
+            spots.insert(0, Point(*preferred[pid]))  # type: ignore[misc]
         fits = (
             (spot, size, b)
             for size in (LABEL_MM, MIN_TEXT_MM)

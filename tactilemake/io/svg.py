@@ -26,7 +26,7 @@ def ring_d(ring: np.ndarray) -> str:
     return f"M{pts}Z"
 
 
-def polyline_d(points: Sequence[tuple[float, float]]) -> str:
+def polyline_d(points: Sequence[tuple[float, float]] | np.ndarray) -> str:
     return "M" + " ".join(f"{_num(x)},{_num(y)}" for x, y in points)
 
 

@@ -110,11 +110,11 @@ def _check(recipe: Recipe, doc: YamlDoc) -> list[Problem]:
         if step.stage in seen:
             add(loc, f"stage {step.stage!r} appears twice")
         seen.add(step.stage)
-        for kind in info.READS:
-            if not any(issubclass(m, kind) for m in made):
+        for read in info.READS:
+            if not any(issubclass(m, read) for m in made):
                 add(
                     loc,
-                    f"stage {step.stage!r} reads {kind.name} ({kind.__name__}), "
+                    f"stage {step.stage!r} reads {read.name} ({read.__name__}), "
                     "which no stage before it makes",
                 )
         if info.MAKES is not None:
@@ -138,8 +138,7 @@ def _check(recipe: Recipe, doc: YamlDoc) -> list[Problem]:
     for alias, targets in recipe.aliases.items():
         for t in targets:
             stage, _, param = t.partition(".")
-            step = recipe.step(stage)
-            if step is None or param not in stages[stage].Params.model_fields:
+            if recipe.step(stage) is None or param not in stages[stage].Params.model_fields:
                 add(
                     ("aliases", alias),
                     f"alias {alias!r} names {t!r}, which is no parameter of a stage of this recipe",
@@ -175,7 +174,7 @@ def load_recipes(project_dir: Path | None = None) -> RecipeSet:
     """The standard recipes, then those in ``project_dir/recipes`` over them."""
     recipes: dict[str, Recipe] = {}
     files: dict[str, str] = {}
-    folders = [(STANDARD_DIR, None)]
+    folders: list[tuple[Path, Path | None]] = [(STANDARD_DIR, None)]
     if project_dir is not None:
         folders.append((project_dir / "recipes", project_dir))
     for folder, base in folders:

@@ -41,14 +41,14 @@ class Language:
             for k in self.outputs
         )
         output = Annotated[
-            Union[outputs],  # noqa: UP007
+            Union[outputs],  # type: ignore[valid-type]  # noqa: UP007
             Discriminator(
                 lambda v: v.get("kind") if isinstance(v, dict) else getattr(v, "kind", None),
                 custom_error_type="output_kind",
                 custom_error_message="unknown output kind",
             ),
         ]
-        source = Annotated[
+        source = Annotated[  # type: ignore[valid-type]
             Union[tuple(Annotated[m.Model, Tag(k)] for k, m in KINDS.items())],  # noqa: UP007
             Discriminator(
                 _source_kind,

@@ -72,7 +72,9 @@ def _mapping_model(annotation: Any) -> type[BaseModel] | None:
     return None
 
 
-def _model_at(loc: Loc, data: Any, model: type[BaseModel], sources: dict[str, type]) -> type | None:
+def _model_at(
+    loc: Loc, data: Any, model: type[BaseModel], sources: dict[str, type]
+) -> type[BaseModel] | None:
     """The model whose field set applies at ``loc`` (for 'allowed keys' hints)."""
     if len(loc) == 1:
         return model
@@ -99,7 +101,7 @@ def pydantic_problems(
     problems = []
     errors = exc.errors()
     known = {"sources": sorted(sources or {}), "outputs": sorted(outputs or [])}
-    for err in errors:
+    for err in errors:  # pydantic ErrorDetails: a TypedDict, read as a plain dict here
         # pydantic counts only the valid items of a sequence, so one bad output also reads
         # "should have at least 1 item ... not 0"; the item's own error is the real one.
         n = len(err["loc"])
@@ -107,11 +109,11 @@ def pydantic_problems(
             len(o["loc"]) > n and o["loc"][:n] == err["loc"] for o in errors
         ):
             continue
-        loc = (*prefix, *_clean_loc(err, doc.data))
+        loc = (*prefix, *_clean_loc(dict(err), doc.data))
         allowed = None
         if err["type"] == "extra_forbidden" and model is not None:
             at = _model_at(loc, doc.data, model, sources or {}) if not prefix else model
             if at is not None:
                 allowed = sorted(at.model_fields)
-        problems.append((doc.line(loc), format_loc(loc), _message(err, allowed, known)))
+        problems.append((doc.line(loc), format_loc(loc), _message(dict(err), allowed, known)))
     return problems

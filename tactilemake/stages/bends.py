@@ -104,8 +104,8 @@ def interpolate_bends(
         region = gmap[rs, cs] == g
         open_ = ~cut[rs, cs]
         members = np.flatnonzero(group == g)
-        title = ", ".join(names[k - 1] if k - 1 < len(names) else f"unnamed-{k}" for k in members)
-        area = next((names[k - 1] for k in members if k - 1 < len(names)), None)
+        title = ", ".join(names[k - 1] if k - 1 < len(names) else f"unnamed-{k}" for k in members.tolist())
+        area = next((names[k - 1] for k in members.tolist() if k - 1 < len(names)), None)
         # Surrounding flat pixels and the largest offset among the bend areas each one touches.
         offset = heights.astype(np.float64)[lab]
         touch = np.full(lab.shape, -np.inf)

@@ -29,7 +29,7 @@ def _lines(what: str, lines: Lines | None, known: set[str]) -> dict[str, list[np
     unknown = sorted(set(lines) - known)
     if unknown:
         raise ValueError(f"{what} name unknown pieces: {', '.join(map(repr, unknown))}")
-    out = {}
+    out: dict[str, list[np.ndarray]] = {}
     for pid, group in lines.items():
         out[pid] = []
         for k, line in enumerate(group):

@@ -11,6 +11,7 @@ non-zero where the sheet bends.
 from __future__ import annotations
 
 import graphlib
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -252,9 +253,13 @@ def _raster_order(lab: np.ndarray) -> tuple[np.ndarray, int]:
     return remap[lab], len(ids)
 
 
+#: One part of a layer: (role, present (H, W) bool, local height or None, zones or None).
+Part = tuple[str, np.ndarray, np.ndarray | None, np.ndarray | None]
+
+
 def layer_maps(
     relief: np.ndarray, labels: np.ndarray, groups: list[SheetGroup], thickness: np.ndarray
-) -> tuple[int, callable]:
+) -> tuple[int, Callable[[int], list[Part]]]:
     """Number of layers and a function giving the parts of layer L (Algorithm 1).
 
     The function returns ``[(role, present, local, zone)]``: the pixels of the main and support
@@ -287,7 +292,7 @@ def layer_maps(
             top_index, int(max(s.base for s in groups) + thickness.max()), int(np.floor(lifted[g_in].max()))
         )
 
-    def maps(level: int) -> list[tuple[str, np.ndarray, np.ndarray | None, np.ndarray | None]]:
+    def maps(level: int) -> list[Part]:
         main = flat_h >= level
         if box is None:
             return [("main", main, None, None)]
@@ -302,8 +307,10 @@ def layer_maps(
         # areas outside the group on its base layer: joined to those, a piece would interlock.
         zone = np.zeros(main.shape, dtype=np.int32)
         zone[box] = np.where(g_in & ~within & (level > base), gid, 0)
-        zone = zone if zone.any() else None
-        return [("main", main, local if bent else None, zone), ("support", support, None, None)]
+        return [
+            ("main", main, local if bent else None, zone if zone.any() else None),
+            ("support", support, None, None),
+        ]
 
     return top_index + 1, maps
 
@@ -396,7 +403,7 @@ def extract_layers(
             )
             stacks.append((level, role, plab[::step, ::step].copy(), coarse_local.copy()))
             pieces += _cut(plab, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm, names)
-        parts = above
+        parts = above or []
     return Layers(tuple(pieces), tuple(groups), thickness.astype(np.int32), top, tuple(stacks))
 
 
@@ -418,7 +425,7 @@ def _cut(plab, local, labels, covered, level, role, pixel_mm, simplify_mm, label
             tolerance_mm=simplify_mm,
         )
         vals = local[rs, cs][inside] if local is not None else np.zeros(1, dtype=np.float32)
-        slits = ()
+        slits: tuple[np.ndarray, ...] = ()
         if np.abs(vals).max() > 1e-6:
             slits = tuple(
                 trace_slits(

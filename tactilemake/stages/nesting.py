@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 
@@ -224,7 +225,7 @@ def _room(occ: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 DIRECT_CELLS = 2_000_000
 
 
-def _fit_direct(sheet: _Open, shape: _Shape) -> tuple[int, int] | bool | None:
+def _fit_direct(sheet: _Open, shape: _Shape) -> tuple[int, int] | Literal[False] | None:
     """Like :func:`_fit`, testing only positions that put the mask's core on deep free cells.
 
     Returns False when there are too many such positions to be worth it.

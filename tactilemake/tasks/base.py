@@ -14,7 +14,8 @@ A stage is a module that declares, at module level:
     REQUIRES     of those, the ones a spec must give when an output uses the stage
     values(spec) the spec values it depends on (they enter its up-to-date key)
     files(spec)  input files named by the spec (absolute); their contents enter its key
-    check(spec)  problems that need the whole spec but no input file: [InputProblem]
+    check(spec)  problems that need the whole spec but no input file: [(field, where, message)],
+                 ``where`` being the field whose line the message points at
     run(ctx, params, *inputs) -> the artifact it makes, or None
 
 plus, optionally, ``validate(spec)`` for checks that read the input files (``tactilemake
@@ -50,7 +51,8 @@ class Stage(Protocol):
 
     def values(self, spec: Any) -> Any: ...
     def files(self, spec: Any) -> list[Path]: ...
-    def check(self, spec: Any) -> list[InputProblem]: ...
+    def check(self, spec: Any) -> list[tuple[str, str, str]]: ...
+    def validate(self, spec: Any) -> list[InputProblem]: ...
     def run(self, ctx: TaskContext, params: Any, /, *inputs: Any) -> Artifact | None: ...
 
 

@@ -44,10 +44,15 @@ def catalog() -> dict[str, Stage]:
         module = complete(importlib.import_module(name))
         if module.NAME in stages:
             raise TactileError(
-                f"two stage modules are called {module.NAME!r}: {stages[module.NAME].__name__}, {name}"
+                f"two stage modules are called {module.NAME!r}: {module_name(stages[module.NAME])}, {name}"
             )
         stages[module.NAME] = module
     return stages
+
+
+def module_name(stage: Stage) -> str:
+    """The module a stage lives in (its code key is that module's)."""
+    return stage.__name__  # type: ignore[attr-defined]
 
 
 def spec_fields() -> dict[str, tuple[Any, Any]]:
