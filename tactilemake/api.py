@@ -62,32 +62,77 @@ def plan(specs: list[SpecFile], recipes: RecipeSet) -> list[PlannedTask]:
 def build(
     project: Path, targets: list[str] | tuple[str, ...] = (), *, jobs: int = 1, stream: IO[str] | None = None
 ) -> BuildReport:
-    """Bring every output of the specs up to date; return what happened to each task."""
+    """Bring every output of the specs up to date; return what happened to each task.
+
+    One build of a project runs at a time: a second one waits for the first (see
+    :mod:`tactilemake.engine.lock`). ``jobs`` is capped by the task count and the processors.
+    """
+    import os
+
     from tactilemake.engine import stamp
 
+    if jobs < 1:
+        raise TactileError(f"-j/--jobs must be at least 1, got {jobs}")
     paths = spec_paths(project, targets)
     done = stamp.still_built(project, paths)
     if done is not None:  # nothing changed since the last complete build
         return BuildReport.all_up_to_date(done)
 
     from tactilemake.engine import paths as out_paths
+    from tactilemake.engine import receipts
+    from tactilemake.engine.lock import project_lock
     from tactilemake.engine.project import load_specs
     from tactilemake.engine.runner import remove_unplanned, run_tasks, written_files
 
     # Signatures of the inputs first: an edit saved during the build must not count as built.
     before = stamp.snapshot(project, paths, [])
-    specs, recipes = load_specs(project, paths)
+    specs, recipes = load_specs(project, paths)  # a spec with mistakes stops here, out/ untouched
     tasks = plan(specs, recipes)
     out = str(out_paths.out_root(project))
     files = [f for t in tasks for f in t.file_dep if not f.startswith(out)]
     before.update({f: sig for f, sig in stamp.snapshot(project, [], files).items() if f not in before})
-    remove_unplanned(project, [s.name for s in specs], tasks)
-    report = run_tasks(tasks, project, jobs=max(1, jobs), stream=stream or sys.stdout)
-    if report.ok:
-        # doit's own state too: if it is damaged or reset, the next build goes through doit.
-        after = [str(out_paths.state_file(project))]
-        stamp.record(project, paths, before, after, written_files(tasks), [t.name for t in tasks])
+    with project_lock(project):
+        done = stamp.still_built(project, paths)  # the build we waited for may have done it all
+        if done is not None:
+            return BuildReport.all_up_to_date(done)
+        folders = [Path(t.job.receipt).parent for t in tasks]
+        folders += [Path(target.rstrip("/")) for t in tasks for target in t.targets if target.endswith("/")]
+        receipts.check_no_links(project, [Path(t.job.out) for t in tasks] + folders)
+        remove_unplanned(project, [s.name for s in specs], tasks)
+        jobs = max(1, min(jobs, len(tasks), os.cpu_count() or 1))
+        with _term_as_interrupt():
+            report = run_tasks(tasks, project, jobs=jobs, stream=stream or sys.stdout)
+        for spec in specs:  # folders whose files an earlier build wrote and this one took back
+            receipts.remove_empty_dirs(out_paths.spec_dir(project, spec.name))
+        if report.ok:
+            # doit's own state too: if it is damaged or reset, the next build goes through doit.
+            after = [str(out_paths.state_file(project))]
+            stamp.record(project, paths, before, after, written_files(tasks), [t.name for t in tasks])
     return report
+
+
+def _term_as_interrupt():
+    """SIGTERM (a CI job cancelled) stops the build as Ctrl-C does: doit saves what finished."""
+    import contextlib
+    import signal
+    import threading
+
+    @contextlib.contextmanager
+    def handler():
+        if threading.current_thread() is not threading.main_thread():
+            yield
+            return
+
+        def stop(signum, frame):
+            raise KeyboardInterrupt
+
+        old = signal.signal(signal.SIGTERM, stop)
+        try:
+            yield
+        finally:
+            signal.signal(signal.SIGTERM, old)
+
+    return handler()
 
 
 def validate(project: Path, targets: list[str] | tuple[str, ...] = ()) -> list[SpecFile]:
@@ -105,20 +150,35 @@ def validate(project: Path, targets: list[str] | tuple[str, ...] = ()) -> list[S
     return specs
 
 
-def clean(project: Path, targets: list[str] | tuple[str, ...] = ()) -> list[Path]:
-    """Delete what the specs built (out/<spec>/); return the folders removed."""
-    import shutil
-
-    from tactilemake.engine import paths, stamp
+def clean(project: Path, targets: list[str] | tuple[str, ...] = ()) -> tuple[list[Path], list[Path]]:
+    """Delete what the specs built: every file their receipts list. Returns the folders emptied
+    and removed, and the files left because no build of theirs wrote them."""
+    from tactilemake.engine import paths, receipts, stamp
+    from tactilemake.engine.lock import project_lock
     from tactilemake.engine.runner import forget
 
     specs, recipes = load(project, targets)
-    forget(plan(specs, recipes), project)
-    stamp.forget(project)
-    removed = []
-    for spec in specs:
-        folder = paths.spec_dir(project, spec.name)
-        if folder.exists():
-            shutil.rmtree(folder)
-            removed.append(folder)
-    return removed
+    removed, left = [], []
+    with project_lock(project):
+        forget(plan(specs, recipes), project)
+        stamp.forget(project)
+        for spec in specs:
+            folder = paths.spec_dir(project, spec.name)
+            if not folder.exists() and not folder.is_symlink():
+                continue
+            if folder.is_symlink():
+                raise TactileError(
+                    f"{folder.relative_to(project)} is a symbolic link; clean deletes nothing through it"
+                )
+            mine = folder / ".build" / receipts.FOLDER
+            for receipt in sorted(mine.glob("*.json")) if mine.is_dir() and not mine.is_symlink() else []:
+                data = receipts.read(receipt)
+                if data is not None:
+                    receipts.forget_files(project, data)
+                receipt.unlink()
+            receipts.remove_empty_dirs(folder)
+            if folder.exists():
+                left += sorted(p for p in folder.rglob("*") if not p.is_dir())
+            else:
+                removed.append(folder)
+    return removed, left

@@ -98,8 +98,12 @@ def cmd_graph(args, project: Path) -> int:
 def cmd_clean(args, project: Path) -> int:
     from tactilemake import api
 
-    for folder in api.clean(project, args.targets):
+    removed, left = api.clean(project, args.targets)
+    for folder in removed:
         print(f"removed {folder.relative_to(project)}/")
+    if left:
+        shown = ", ".join(str(p.relative_to(project)) for p in left[:5]) + (" ..." if len(left) > 5 else "")
+        print(f"left {len(left)} file{'s' * (len(left) != 1)} that no build wrote: {shown}")
     return 0
 
 

@@ -9,14 +9,13 @@ upstream keys.
 
 from __future__ import annotations
 
-import dataclasses
 import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from tactilemake.core.digest import digest
-from tactilemake.engine import paths
+from tactilemake.engine import paths, receipts
 from tactilemake.engine.codekeys import code_key
 from tactilemake.recipes import RecipeSet
 from tactilemake.speclang.model import SpecFile
@@ -95,6 +94,8 @@ def plan_spec(spec: SpecFile, recipes: RecipeSet) -> list[PlannedTask]:
                 format=step.format,
                 kind=output.kind,
                 drawing_field=drawing_field,
+                project=str(project),
+                receipt=str(receipts.receipt_path(project, spec.name, name)),
             )
             targets = info.TARGETS if writer else info.MAKES.files()  # type: ignore[union-attr]
             upstream_files = [f for t in upstream for f in t.targets if not f.endswith("/")]
@@ -113,61 +114,23 @@ def plan_spec(spec: SpecFile, recipes: RecipeSet) -> list[PlannedTask]:
     return tasks
 
 
-def run_job(job: Job) -> Any:
-    """doit action: run one stage; a user error becomes a clean task failure."""
-    from doit.exceptions import TaskFailed
-
-    from tactilemake.core.digest import file_digest
-    from tactilemake.core.errors import InputProblem, SpecError, StageError, TactileError
-    from tactilemake.tasks.base import TaskContext, spec_field
-
-    stage = catalog()[job.stage]
-    try:
-        inputs = [kind.load(Path(folder)) for kind, folder in zip(stage.READS, job.inputs, strict=True)]
-        key = job.key([a.key for a in inputs], [file_digest(Path(f)) for f in job.files])
-        ctx = TaskContext(job, key)
-        made = stage.run(ctx, job.params, *inputs)
-        if made is not None:
-            dataclasses.replace(made, key=key).save(ctx.out)
-    except InputProblem as exc:
-        where = spec_field(exc, job.drawing_field)
-        line = SpecError(job.spec_file, [(_line(job, where), where, exc.message)])
-        return TaskFailed(str(line))
-    except StageError as exc:
-        return TaskFailed(str(exc))
-    except TactileError as exc:
-        return TaskFailed(f"{job.task}: {exc}")
-    # doit only checks that a folder target exists; record the files written, so deleting
-    # one (say layers/layer-03.svg) makes the task run again (see _written_exist).
-    values: dict[str, Any] = {}
-    if ctx.written:
-        values["written"] = sorted(ctx.written)
-    if ctx.remarks:
-        values["warnings"] = [f"{kind}: {job.spec_file}: {text}" for kind, text in ctx.remarks]
-    return values or None
-
-
-def _line(job: Job, field: str) -> int | None:
-    from tactilemake.speclang.yamlfile import nearest_line
-
-    return nearest_line(job.lines, field)
-
-
-def _written_exist(task: Any, values: dict[str, Any], out: str) -> bool:
-    """doit uptodate check: every file the task last wrote into its folder targets is there."""
-    return all(os.path.isfile(os.path.join(out, f)) for f in values.get("written", ()))
+def _receipt_holds(task: Any, values: dict[str, Any], job: Job) -> bool:
+    """doit uptodate check: what the task last wrote is there, unchanged, made by this configuration."""
+    return receipts.holds(Path(job.receipt), Path(job.project), job.config_key)
 
 
 def to_doit(task: PlannedTask) -> dict[str, Any]:
     """The doit task dict for a planned task."""
     from doit.tools import config_changed
 
+    from tactilemake.engine.execute import run_job
+
     return {
         "basename": task.name,
         "actions": [(run_job, [task.job])],
         "file_dep": list(task.file_dep),
         "targets": [t.rstrip("/") for t in task.targets],
-        "uptodate": [config_changed(task.job.config_key), (_written_exist, [task.job.out])],
+        "uptodate": [config_changed(task.job.config_key), (_receipt_holds, [task.job])],
         "doc": task.doc,
         "verbosity": 0,
     }

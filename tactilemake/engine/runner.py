@@ -7,7 +7,7 @@ import time
 from pathlib import Path
 from typing import IO, Any
 
-from tactilemake.engine import paths
+from tactilemake.engine import paths, receipts
 from tactilemake.engine.plan import PlannedTask, to_doit
 from tactilemake.engine.report import BuildReport, TaskReport
 
@@ -150,7 +150,8 @@ def run_tasks(
     reporter = Reporter(stream, len(tasks))
     _drop_damaged_state(project, reporter)
     if tasks:
-        DoitMain(_loader(tasks, project, reporter, jobs)).run(["run"])
+        # No config files: a project's doit.cfg or pyproject.toml must not make doit import code.
+        DoitMain(_loader(tasks, project, reporter, jobs), config_filenames=()).run(["run"])
     # Tasks doit never reached (upstream failed) count as failed too.
     seen = {t.name for t in reporter.report.tasks}
     for task in tasks:
@@ -162,28 +163,32 @@ def run_tasks(
 
 
 def remove_unplanned(project: Path, spec_names: list[str], tasks: list[PlannedTask]) -> None:
-    """Folders under out/<spec>/ that no planned task writes (a renamed output, a stage a
-    recipe dropped) would keep outdated files: remove them."""
-    import shutil
-
-    planned = {Path(t.job.out) for t in tasks}
+    """What tasks no longer planned wrote (a renamed output, a stage a recipe dropped) would stay
+    as outdated files: delete the files their receipts list, then the receipts, then empty folders."""
+    planned = {Path(t.job.receipt) for t in tasks}
     for name in spec_names:
-        root = paths.spec_dir(project, name)
-        cache = root / ".build"
-        for folder in [*root.glob("*"), *cache.glob("*")]:
-            if folder.is_dir() and folder != cache and folder not in planned:
-                shutil.rmtree(folder)
+        folder = paths.spec_dir(project, name) / ".build" / receipts.FOLDER
+        if folder.is_symlink() or not folder.is_dir():
+            continue
+        for path in sorted(folder.glob("*.json")):
+            if path in planned or path.is_symlink():
+                continue
+            data = receipts.read(path)
+            if data is not None:
+                receipts.forget_files(project, data)
+            path.unlink()
+        receipts.remove_empty_dirs(paths.spec_dir(project, name))
 
 
 def written_files(tasks: list[PlannedTask]) -> list[str]:
-    """Every file the tasks' targets hold now (the files inside folder targets too)."""
+    """Every file the tasks wrote, by their receipts, and the receipts themselves."""
     out = []
     for task in tasks:
-        for target in task.targets:
-            if target.endswith("/"):
-                out += [str(p) for p in sorted(Path(target).rglob("*")) if p.is_file()]
-            else:
-                out.append(target)
+        receipt = Path(task.job.receipt)
+        data = receipts.read(receipt)
+        if data is not None:
+            out += [str(Path(task.job.project) / rel) for rel in data["files"]]
+            out.append(str(receipt))
     return out
 
 
@@ -198,4 +203,6 @@ def forget(tasks: list[PlannedTask], project: Path) -> None:
     import io
 
     with contextlib.redirect_stdout(io.StringIO()):
-        DoitMain(_loader(tasks, project, reporter, 1)).run(["forget", *[t.name for t in tasks]])
+        DoitMain(_loader(tasks, project, reporter, 1), config_filenames=()).run(
+            ["forget", *[t.name for t in tasks]]
+        )

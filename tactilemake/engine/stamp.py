@@ -1,10 +1,13 @@
 """A no-op build in milliseconds: the record of the last complete, successful build.
 
-After a build in which every task succeeded, the sizes and modification times of
-everything it read (specs, recipes, input files, tactilemake's own code) and the files
-it wrote are recorded. When nothing of that changed and every output is still there,
-the next build of the same specs is a no-op without loading pydantic or doit.
-Anything else falls through to the full, doit-checked build. Standard library only.
+After a build in which every task succeeded, a signature of everything it read (specs,
+recipes, input files, tactilemake's own code) and of every file it wrote is recorded: size,
+modification and change times and inode, and for files up to 1 MB (specs, recipes, drawings)
+the content digest too. ``touch -r``, ``cp -p`` or ``rsync -a`` can restore a modification
+time but not the change time or the inode, and a same-size edit of a small file changes its
+digest, so the record is never fooled into a stale no-op. When nothing changed, the next build
+of the same specs is a no-op without loading pydantic or doit; anything else falls through to
+the full build, where receipts check every file by content. Standard library only.
 """
 
 from __future__ import annotations
@@ -31,12 +34,20 @@ def code_digest() -> str:
     return h.hexdigest()
 
 
-def _signature(path: str) -> list[int] | None:
+#: Files up to this size are also compared by content.
+DIGEST_BYTES = 1 << 20
+
+
+def _signature(path: str, digest: bool = True) -> list[int | str] | None:
     try:
         st = os.stat(path)
+        sig: list[int | str] = [st.st_size, st.st_mtime_ns, st.st_ctime_ns, st.st_ino]
+        if digest and st.st_size <= DIGEST_BYTES:
+            with open(path, "rb") as f:
+                sig.append(hashlib.sha256(f.read()).hexdigest())
     except OSError:
         return None
-    return [st.st_size, st.st_mtime_ns]
+    return sig
 
 
 def _recipe_files(project: Path) -> list[str]:
@@ -63,12 +74,13 @@ def still_built(project: Path, specs: list[Path]) -> list[str] | None:
     for path, sig in entry["read"].items():
         if _signature(path) != sig:
             return None
-    if not all(os.path.isfile(p) for p in entry["wrote"]):
+    wrote = entry["wrote"]
+    if not isinstance(wrote, dict) or any(_signature(p, digest=False) != sig for p, sig in wrote.items()):
         return None
     return entry["tasks"]
 
 
-def snapshot(project: Path, specs: list[Path], read: list[str]) -> dict[str, list[int] | None]:
+def snapshot(project: Path, specs: list[Path], read: list[str]) -> dict[str, list[int | str] | None]:
     """Sizes and times of everything a build reads, taken before it reads them: a file saved
     while the build runs then differs from the record, and the next build picks it up."""
     files = sorted(set(read) | {str(p) for p in specs} | set(_recipe_files(project)))
@@ -78,7 +90,7 @@ def snapshot(project: Path, specs: list[Path], read: list[str]) -> dict[str, lis
 def record(
     project: Path,
     specs: list[Path],
-    before: dict[str, list[int] | None],
+    before: dict[str, list[int | str] | None],
     after: list[str],
     wrote: list[str],
     tasks: list[str],
@@ -99,7 +111,7 @@ def record(
         "code": code_digest(),
         "recipes": _recipe_files(project),
         "read": {**before, **{p: _signature(p) for p in after}},
-        "wrote": sorted(wrote),
+        "wrote": {p: _signature(p, digest=False) for p in sorted(wrote)},
         "tasks": tasks,
     }
     write_text(path, json.dumps(stamps, indent=0, sort_keys=True))

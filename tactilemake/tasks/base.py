@@ -105,6 +105,8 @@ class Job:
     format: str | None = None  # the file format the recipe asks of a writer
     kind: str = ""  # the output kind (recipe) this task was planned for
     drawing_field: str = "source"  # the spec field a DrawingProblem points at
+    project: str = ""  # the project directory (absolute)
+    receipt: str = ""  # where the task records what it wrote (see tactilemake.engine.receipts)
 
     def key(self, upstream_keys: list[str] = (), file_digests: list[str] = ()) -> str:  # type: ignore[assignment]
         """Hash of everything the output depends on: configuration and input contents."""
@@ -150,17 +152,6 @@ class TaskContext:
     def write_bytes(self, rel: str, data: bytes) -> None:
         write_bytes(self.out / rel, data)
         self.written.append(rel)
-
-    def prune(self, folder: str) -> None:
-        """Delete what an earlier build left in ``folder`` and this run did not write: fewer
-        layers or sheets now must not leave old files that someone could cut."""
-        path = self.out / folder
-        if not path.is_dir():
-            return
-        mine = {Path(w).name for w in self.written if Path(w).parent == Path(folder)}
-        for entry in path.iterdir():
-            if entry.name not in mine and entry.is_file() and not entry.is_symlink():
-                entry.unlink()
 
 
 def spec_field(problem: InputProblem, drawing_field: str = "source") -> str:

@@ -56,7 +56,6 @@ def run(ctx: TaskContext, params: Params, layers: LayerSet) -> None:
         )
         ctx.write_text(f"guide/layer-{level:02d}.svg", svg)
         svgs.append(svg)
-    ctx.prune("guide")
     subject = f"spec {ctx.job.spec}, inputs-sha256 {ctx.key}"
     ctx.write_bytes(
         "guide.pdf", pages_pdf(svgs, title=f"{ctx.values['title']}: assembly guide", subject=subject)

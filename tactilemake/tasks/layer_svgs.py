@@ -60,4 +60,3 @@ def run(ctx: TaskContext, params: Params, layers: LayerSet) -> None:
             engrave_stroke_mm=params.engrave_stroke_mm,
         )
         ctx.write_text(f"layers/{layer_file(layer, role)}", svg)
-    ctx.prune("layers")

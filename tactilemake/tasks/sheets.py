@@ -50,4 +50,3 @@ def run(ctx: TaskContext, params: Params, layers: LayerSet, nesting: Nesting) ->
             ctx.write_text(f"{stem}.svg", svg)
         if "dxf" in formats:
             ctx.write_bytes(f"{stem}.dxf", sheet_dxf(drawing, metadata=ctx.metadata()))
-    ctx.prune("sheets")

@@ -1,0 +1,124 @@
+"""Run one job where doit runs it (this process or a worker): load its inputs, call the stage,
+save what it made, record a receipt, and turn every failure into one clear line."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import traceback
+from pathlib import Path
+from typing import Any
+
+from tactilemake.core.artifact import ArtifactError
+from tactilemake.core.digest import file_digest
+from tactilemake.core.errors import InputProblem, SpecError, StageError, TactileError
+from tactilemake.engine import paths, receipts
+from tactilemake.speclang.yamlfile import nearest_line
+from tactilemake.tasks.base import Job, TaskContext, spec_field
+from tactilemake.tasks.catalog import catalog
+
+#: Where the traceback of an unexpected error goes (under out/), for a bug report.
+ERROR_LOG = ".tactilemake-errors.log"
+
+
+def run_job(job: Job) -> Any:
+    """doit action: run one stage; every failure becomes a doit TaskFailed with one clear message."""
+    from doit.exceptions import TaskFailed
+
+    _die_with_parent()
+    try:
+        return _run(job)
+    except InputProblem as exc:
+        where = spec_field(exc, job.drawing_field)
+        return TaskFailed(
+            str(SpecError(job.spec_file, [(nearest_line(job.lines, where), where, exc.message)]))
+        )
+    except StageError as exc:
+        return TaskFailed(str(exc))
+    except TactileError as exc:
+        return TaskFailed(f"{job.task}: {exc}")
+    except ArtifactError as exc:
+        return TaskFailed(f"{job.task}: an intermediate result is damaged ({exc}); build again to redo it")
+    except OSError as exc:
+        return TaskFailed(f"{job.task}: {describe_os_error(exc)}")
+    except Exception as exc:  # a bug: one line for the user, the traceback in the log
+        log = paths.out_root(Path(job.project)) / ERROR_LOG
+        try:
+            with open(log, "a", encoding="utf-8") as f:
+                f.write(f"--- {job.task}\n{traceback.format_exc()}\n")
+        except OSError:
+            log = Path("(log not writable)")
+        return TaskFailed(
+            f"{job.task}: internal error ({type(exc).__name__}: {exc}); this is a bug, please report it "
+            f"with the traceback in {log}"
+        )
+
+
+def _run(job: Job) -> dict[str, Any] | None:
+    stage = catalog()[job.stage]
+    project, out = Path(job.project), Path(job.out)
+    inputs = [kind.load(Path(folder)) for kind, folder in zip(stage.READS, job.inputs, strict=True)]
+    key = job.key([a.key for a in inputs], [file_digest(Path(f)) for f in job.files])
+    ctx = TaskContext(job, key)
+    made = stage.run(ctx, job.params, *inputs)
+    if made is not None:
+        dataclasses.replace(made, key=key).save(out)
+        written = [out / f for f in made.files()]
+    else:
+        written = [out / f for f in ctx.written]
+    receipt = Path(job.receipt)
+    before = receipts.read(receipt)
+    if before is not None:  # fewer layers or sheets now: what this task wrote before goes
+        receipts.forget_files(project, before, keep=set(written))
+    receipts.write(receipt, project, job.task, job.config_key, key, written)
+    remarks = list(ctx.remarks)
+    for folder in (t for t in stage.TARGETS if t.endswith("/")):
+        strays = sorted(p.name for p in (out / folder).glob("*") if p not in written and not p.is_dir())
+        if strays:
+            shown = ", ".join(strays[:5]) + (f" and {len(strays) - 5} more" if len(strays) > 5 else "")
+            remarks.append(
+                (
+                    "warning",
+                    f"{(out / folder).relative_to(project)} holds files this build did not write, left "
+                    f"alone: {shown}; delete them if they are old",
+                )
+            )
+    if remarks:
+        return {"warnings": [f"{kind}: {job.spec_file}: {text}" for kind, text in remarks]}
+    return None
+
+
+def describe_os_error(exc: OSError) -> str:
+    """An OSError as a user can act on it."""
+    import errno
+
+    where = f" {exc.filename}" if exc.filename else ""
+    hint = {
+        errno.ENOSPC: "the disk is full; free some space and build again",
+        errno.EDQUOT: "the disk quota is used up; free some space and build again",
+        errno.EACCES: "permission denied; tactilemake must be able to read the specs and write out/",
+        errno.EPERM: "permission denied; tactilemake must be able to read the specs and write out/",
+        errno.EROFS: "the file system is read-only; build in a writable copy of the project",
+        errno.ENAMETOOLONG: "a file name is too long for this file system; use a shorter spec or output name",
+    }.get(exc.errno or 0, "")
+    return f"{exc.strerror or exc}{':' + where if where else ''}" + (f"; {hint}" if hint else "")
+
+
+def _die_with_parent() -> None:
+    """In a worker process, ask the kernel to end it when the build's main process dies, so a
+    killed build leaves no worker writing into out/ (Linux; elsewhere a no-op)."""
+    if os.getpid() == _MAIN_PID or not hasattr(os, "getppid"):
+        return
+    try:
+        import ctypes
+        import signal
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, int(signal.SIGKILL))  # PR_SET_PDEATHSIG
+        if os.getppid() == 1:  # the parent died before the call took effect
+            os._exit(1)
+    except (OSError, AttributeError):
+        pass
+
+
+_MAIN_PID = os.getpid()
