@@ -118,8 +118,10 @@ COMMANDS = {
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    project = Path(args.project).resolve()
     try:
+        if "\0" in args.project or any("\0" in t for t in getattr(args, "targets", ())):
+            raise TactileError("a path on the command line holds a NUL character; no file name can")
+        project = Path(args.project).resolve()
         if not project.is_dir():
             raise TactileError(f"{args.project}: project directory not found")
         return COMMANDS[args.command](args, project)
@@ -129,6 +131,27 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    except OSError as exc:
+        from tactilemake.engine.execute import describe_os_error
+
+        print(f"tactilemake: {describe_os_error(exc)}", file=sys.stderr)
+        return 1
+    except Exception as exc:  # a bug: one line here, the traceback in a log file
+        return _report_bug(exc)
+
+
+def _report_bug(exc: Exception) -> int:
+    import tempfile
+    import traceback
+
+    with tempfile.NamedTemporaryFile("w", prefix="tactilemake-crash-", suffix=".log", delete=False) as log:
+        log.write(traceback.format_exc())
+    print(
+        f"tactilemake: internal error ({type(exc).__name__}: {exc}); this is a bug, please report it "
+        f"with {log.name}",
+        file=sys.stderr,
+    )
+    return 2
 
 
 if __name__ == "__main__":

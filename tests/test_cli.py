@@ -8,6 +8,8 @@ errors only the edge image can show (seeds, unreadable or oversized images) are 
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from conftest import SPEC, TASKS, make_project, tiny_edges, write_edges
 
@@ -60,7 +62,7 @@ LOAD_ERRORS = [
         "not-positive",
         "pixel_mm: 0.5",
         "pixel_mm: -1",
-        "specs/t.yaml:2: pixel_mm: input should be greater than 0 (got -1)",
+        "specs/t.yaml:2: pixel_mm: must be at least 0.01, got -1.0",
     ),
     (
         "boolean-for-a-number",
@@ -313,16 +315,16 @@ def test_a_failed_stage_fails_again_until_the_spec_is_fixed(cli, project):
 @pytest.mark.parametrize(
     ("content", "reason"),
     [
-        (b"this is not a picture\n", "; save it as PNG"),
-        (b"", "; save it as PNG"),
-        ("truncated", " (image file is truncated); save it again as PNG"),
+        (b"this is not a picture\n", " (damaged, truncated or not a PNG); export it again"),
+        (b"", " (damaged, truncated or not a PNG); export it again"),
+        ("truncated", " (image file is truncated); export it again"),
     ],
     ids=["text", "empty", "truncated"],
 )
 def test_unreadable_edge_image(cli, project, content, reason):
     data = project.edges.read_bytes()
     project.edges.write_bytes(data[:60] if content == "truncated" else content)
-    message = f"specs/t.yaml:4: source.edges: edges.png is not a readable image{reason}"
+    message = f"specs/t.yaml:4: source.edges: edges.png cannot be read as an image{reason}"
     root = str(project.root)
     result = cli("-C", root, "validate")
     assert (result.code, result.err) == (1, message + "\n")
@@ -335,8 +337,8 @@ def test_image_over_the_pixel_limit(cli, project, monkeypatch):
     root = str(project.root)
     monkeypatch.setattr(tactilemake.io.edges, "MAX_IMAGE_PIXELS", 60 * 40 - 1)
     message = (
-        "specs/t.yaml:4: source.edges: edges.png is 60 x 40 pixels, over the limit of 2,399 pixels; "
-        "scale the image down"
+        "specs/t.yaml:4: source.edges: edges.png is 60 x 40 pixels, over the limit of 2,399 pixels "
+        "(building it would take about 0.0 GB of memory); scale the image down"
     )
     result = cli("-C", root, "validate")
     assert (result.code, result.err) == (1, message + "\n")
@@ -444,12 +446,11 @@ def test_graph(cli, project):
     assert not (project.root / "out").exists(), "graph must not build"
 
 
-def test_clean_removes_what_was_built_and_the_next_build_redoes_it(cli, project):
-    root = str(project.root)
-    assert cli("-C", root, "build").code == 0
+def test_clean_removes_what_was_built_and_the_next_build_redoes_it(cli, built):
+    root = str(built.root)
     result = cli("-C", root, "clean")
     assert (result.code, result.out) == (0, "removed out/t/\n")
-    assert not (project.root / "out" / "t").exists()
+    assert not (built.root / "out" / "t").exists()
     assert cli("-C", root, "clean").out == ""
     assert cli("-C", root, "build", "--json").statuses() == dict.fromkeys(TASKS, "run")
 
@@ -463,15 +464,22 @@ def test_ctrl_c_exits_130(cli, project, monkeypatch):
     assert (result.code, result.err) == (130, "interrupted\n")
 
 
-def test_a_bug_is_not_hidden_as_a_user_error(cli, project, monkeypatch):
-    """Only TactileError is a user error; anything else keeps its traceback."""
+def test_a_bug_is_one_line_and_a_log_not_a_traceback(cli, project, monkeypatch):
+    """A bug is one line for the user, exit 2, and its traceback in a log file to report."""
 
     def broken(args, project_dir):
         raise ZeroDivisionError("bug")
 
     monkeypatch.setitem(cli_module.COMMANDS, "build", broken)
-    with pytest.raises(ZeroDivisionError):
-        cli("-C", str(project.root), "build")
+    result = cli("-C", str(project.root), "build")
+    assert result.code == 2
+    (line,) = result.err.splitlines()
+    assert line.startswith(
+        "tactilemake: internal error (ZeroDivisionError: bug); this is a bug, please report it with "
+    )
+    log = Path(line.rsplit(" ", 1)[-1])
+    assert "raise ZeroDivisionError" in log.read_text()
+    log.unlink()
 
 
 def test_second_project_in_one_process(cli, tmp_path):
@@ -499,13 +507,12 @@ print(code, sorted({{m.split(".")[0] for m in sys.modules}} & set({heavy!r})))
 @pytest.mark.parametrize(
     "argv", [["--help"], ["build"], ["build", "--json"]], ids=["help", "no-op", "no-op-json"]
 )
-def test_help_and_a_no_op_build_import_nothing_heavy(cli, project, argv):
+def test_help_and_a_no_op_build_import_nothing_heavy(built, argv):
     import subprocess
     import sys
 
-    assert cli("-C", str(project.root), "build").code == 0
     if argv[0] == "build":
-        argv = ["-C", str(project.root), *argv]
+        argv = ["-C", str(built.root), *argv]
     code = IMPORTS.format(argv=argv, heavy=HEAVY)
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stderr

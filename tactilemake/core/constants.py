@@ -7,9 +7,13 @@ MM_PER_INCH = 25.4
 #: SVG CSS pixels per inch, used when an SVG gives sizes in px.
 SVG_PX_PER_INCH = 96.0
 
-#: Largest edge image accepted, in pixels (rows * cols). 12000 x 10000 at 0.2 mm/pixel is a
-#: 2.4 m x 2 m exhibit; larger inputs are almost always a wrong `pixel_mm`.
-MAX_IMAGE_PIXELS = 120_000_000
+#: Peak memory of a build per pixel of its drawing, bytes: measured 1.74 GB for the 3000 x 4000
+#: benchmark drawing with 20 bends (docs/benchmarks.md), rounded up.
+BYTES_PER_PIXEL = 150
+#: Largest drawing accepted, in pixels (rows * cols): 6000 x 5000 at 0.2 mm/pixel is a
+#: 1.2 m x 1 m exhibit and needs about 4.5 GB; larger inputs are almost always a wrong
+#: `pixel_mm`, and would exhaust the memory of a CI machine.
+MAX_IMAGE_PIXELS = 30_000_000
 
 #: Folder, under the project directory, that receives all build products.
 OUT_DIR = "out"

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tactilemake.core.constants import MAX_IMAGE_PIXELS, MM_PER_INCH, SVG_PX_PER_INCH
+from tactilemake.core.constants import BYTES_PER_PIXEL, MAX_IMAGE_PIXELS, MM_PER_INCH, SVG_PX_PER_INCH
 from tactilemake.core.errors import DrawingProblem, ScaleProblem
 from tactilemake.core.pixels import BEND, BEND_BORDER, BORDER, FLAT
 
@@ -69,9 +69,12 @@ _OFF_CODE = np.array([(c >> 2 & 1, c >> 1 & 1, c & 1) not in _CODES for c in ran
 
 
 def _check_size(rows: int, cols: int, shown: str, fix: str) -> None:
+    """Refuse a raster the build could not hold in memory, before allocating it."""
     if rows * cols > MAX_IMAGE_PIXELS:
+        gb = rows * cols * BYTES_PER_PIXEL / 1e9
         raise DrawingProblem(
-            f"{shown} is {cols} x {rows} pixels, over the limit of {MAX_IMAGE_PIXELS:,} pixels; {fix}"
+            f"{shown} is {cols} x {rows} pixels, over the limit of {MAX_IMAGE_PIXELS:,} pixels (building it "
+            f"would take about {gb:.1f} GB of memory); {fix}"
         )
 
 
@@ -83,7 +86,9 @@ def png_size(path: Path, shown: str) -> tuple[int, int]:
         with Image.open(path) as im:
             cols, rows = im.size
     except (UnidentifiedImageError, OSError):
-        raise DrawingProblem(f"{shown} is not a readable image; save it as PNG") from None
+        raise DrawingProblem(
+            f"{shown} cannot be read as an image (damaged, truncated or not a PNG); export it again"
+        ) from None
     _check_size(rows, cols, shown, "scale the image down")
     return rows, cols
 
@@ -105,7 +110,7 @@ def read_png_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
             else:
                 state = classify_rgb(np.asarray(im.convert("RGB")))
     except OSError as exc:
-        raise DrawingProblem(f"{shown} is not a readable image ({exc}); save it again as PNG") from None
+        raise DrawingProblem(f"{shown} cannot be read as an image ({exc}); export it again") from None
     finally:
         Image.MAX_IMAGE_PIXELS = limit
     if pixel_mm is None:
@@ -149,8 +154,12 @@ def _is_bend_border(element) -> bool:
     return red or "bend-border" in _classes(element)
 
 
-def _subpaths(path, scale: float) -> list[np.ndarray]:
-    """Each subpath of an svgelements Path as an (n, 2) polyline in raster pixels."""
+def _subpaths(path, scale: float, limit: float = math.inf) -> list[np.ndarray]:
+    """Each subpath of an svgelements Path as an (n, 2) polyline in raster pixels.
+
+    A segment reaching more than ``limit`` raster pixels away from the page raises ValueError:
+    drawn point by point it would need memory without bound.
+    """
     import svgelements as se
 
     out: list[np.ndarray] = []
@@ -163,6 +172,9 @@ def _subpaths(path, scale: float) -> list[np.ndarray]:
             continue
         if seg.start is None or seg.end is None:
             continue
+        x0, y0, x1, y1 = (v * scale for v in seg.bbox())
+        if not (max(-x0, -y0, x1, y1) <= limit):
+            raise ValueError(f"({x0 / scale:.4g}, {y0 / scale:.4g}) to ({x1 / scale:.4g}, {y1 / scale:.4g})")
         n = max(2, math.ceil(seg.length(error=1e-3) * scale) + 1)
         current.append(np.asarray(seg.npoint(np.linspace(0.0, 1.0, n)), dtype=float) * scale)
     if current:
@@ -190,9 +202,16 @@ def read_svg_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
 
     try:
         svg = se.SVG.parse(str(path), reify=True, ppi=SVG_PX_PER_INCH)
-    except Exception as exc:  # svgelements raises many kinds on bad XML
+        if not isinstance(svg, se.SVG):
+            raise DrawingProblem(f"{shown} has no <svg> root element; export the drawing as SVG")
+        doc_w, doc_h = float(svg.width), float(svg.height)  # document size in CSS px
+        box = svg.viewbox
+        if box is not None and not (box.width > 0 and box.height > 0):
+            raise DrawingProblem(f"{shown}: its viewBox has no area ({box}); give it a width and height")
+    except DrawingProblem:
+        raise
+    except Exception as exc:  # svgelements raises many kinds on bad XML and bad sizes
         raise DrawingProblem(f"{shown} is not a readable SVG ({exc.__class__.__name__}: {exc})") from None
-    doc_w, doc_h = float(svg.width), float(svg.height)  # document size in CSS px
     if not (doc_w > 0 and doc_h > 0):
         raise DrawingProblem(f"{shown} has no width and height; give the <svg> a width, height and viewBox")
     own_mm = doc_w * MM_PER_INCH / SVG_PX_PER_INCH
@@ -204,18 +223,30 @@ def read_svg_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
     _check_size(rows, cols, shown, "raise pixel_mm or lower width_mm")
     state = np.zeros((rows, cols), dtype=np.uint8)
     shapes = [e for e in svg.elements() if isinstance(e, se.Shape) and not isinstance(e, se.SVG)]
+    reach = 3.0 * max(rows, cols)  # paths may overhang the page, but not without bound
+
+    def lines_of(element) -> list[np.ndarray]:
+        try:
+            return _subpaths(se.Path(element), scale, reach)
+        except ValueError as exc:
+            what = element.values.get("id") or element.__class__.__name__.lower()
+            raise DrawingProblem(
+                f"{shown}: {what} reaches far outside the page, {exc} in user units; crop the drawing "
+                "to its page or remove the stray path"
+            ) from None
+
     # Bend fills first, so that strokes drawn over them stay borders.
     for element in shapes:
         if _is_bend_fill(element):
             inside = np.zeros((rows, cols), dtype=bool)
-            for ring in _subpaths(se.Path(element), scale):
+            for ring in lines_of(element):
                 inside ^= polygon_mask(ring, (rows, cols))  # even-odd within one shape
             state[inside] = BEND
     for element in shapes:
         if element.stroke is None or element.stroke.value is None:
             continue
         kind = BEND_BORDER if _is_bend_border(element) else BORDER
-        for line in _subpaths(se.Path(element), scale):
+        for line in lines_of(element):
             pix = _polyline_pixels(line)
             keep = (pix[:, 0] >= 0) & (pix[:, 0] < cols) & (pix[:, 1] >= 0) & (pix[:, 1] < rows)
             # Painter's order, as the SVG shows it: a red stroke drawn over a black one is a seam.

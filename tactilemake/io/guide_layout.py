@@ -81,32 +81,40 @@ def check_order(pieces: Sequence[Piece], order: Sequence[str]) -> None:
                 raise ValueError(f"order: bent piece {p.id!r} comes before its support {s!r}")
 
 
+def _em(ch: str) -> float:
+    """Advance of one character, in em, in DejaVu Sans, among the widest sans-serif fonts, rounded up."""
+    if ch in ".,:;!|'ijl ":
+        return 0.32
+    if ch in "frt()*":
+        return 0.44
+    if ch in "mwMW":
+        return 0.98
+    if ch.isupper():
+        return 0.75
+    if ch.isdigit():
+        return 0.64
+    return 0.62
+
+
 def text_width(text: str, size_mm: float, *, bold: bool = False) -> float:
-    """Advance width of ``text`` in DejaVu Sans, among the widest sans-serif fonts, rounded up."""
+    """Advance width of ``text`` (see :func:`_em`)."""
     em = 0.0
     for ch in text:
-        if ch in ".,:;!|'ijl ":
-            em += 0.32
-        elif ch in "frt()*":
-            em += 0.44
-        elif ch in "mwMW":
-            em += 0.98
-        elif ch.isupper():
-            em += 0.75
-        elif ch.isdigit():
-            em += 0.64
-        else:
-            em += 0.62
+        em += _em(ch)
     return em * size_mm * (1.12 if bold else 1.0)
 
 
 def shorten(text: str, size_mm: float, max_mm: float) -> str:
-    """``text``, cut short with an ellipsis if it is wider than ``max_mm``."""
+    """``text``, cut short with an ellipsis if it is wider than ``max_mm`` (in linear time)."""
     if text_width(text, size_mm) <= max_mm:
         return text
-    while text and text_width(text + "…", size_mm) > max_mm:
-        text = text[:-1]
-    return text.rstrip() + "…"
+    em, keep = 0.0, 0
+    for k, ch in enumerate(text, start=1):
+        em += _em(ch)
+        if (em + _em("…")) * size_mm * 1.0 > max_mm:
+            break
+        keep = k
+    return text[:keep].rstrip() + "…"
 
 
 # ---------------------------------------------------------------------------------------------------

@@ -234,7 +234,7 @@ def resolve_output(recipe: Recipe, output: OutputBase, index: int, doc_line) -> 
             for err in exc.errors():
                 param = str(err["loc"][0]) if err["loc"] else ""
                 key = mine[param][0] if param in mine else param
-                where = (*loc, key, *err["loc"][1:])
+                where = (*loc, key, *err["loc"][1:]) if param else loc  # a rule between parameters
                 message = err["msg"].removeprefix("Value error, ")
                 message = message[:1].lower() + message[1:]
                 if not err["type"].startswith("value_error"):

@@ -6,11 +6,11 @@ from __future__ import annotations
 import re
 from typing import Annotated, Any
 
-from pydantic import AfterValidator, Field, model_validator
+from pydantic import AfterValidator, BeforeValidator, Field, model_validator
 
-from tactilemake.core.constants import MAX_STEP
+from tactilemake.core.constants import MAX_LAYERS, MAX_STEP
 from tactilemake.core.relations import NAME, DepthEntry
-from tactilemake.speclang.model import Count, Frozen, Number
+from tactilemake.speclang.model import Count, Frozen, Number, at_least, at_most
 
 
 def _area_name(name: str) -> str:
@@ -42,7 +42,7 @@ class Area(Frozen):
     """A named area: the 4-connected interior that holds its seed point."""
 
     seed: tuple[Number, Number]  # (x, y) in the edge drawing's own units
-    min_layer: Count = Field(0, ge=0)
+    min_layer: Annotated[Count, at_least(0), at_most(MAX_LAYERS - 1)] = 0
     #: Makes the area a bend area (or sets how a bend drawn in cyan interpolates).
     bend: Bend | None = None
 
@@ -66,6 +66,11 @@ def _depth_entry(text: str) -> DepthEntry:
 #: One entry of ``depth``: written as text ("dress > foot"), parsed once, at load.
 Depth = Annotated[str, AfterValidator(_depth_entry)]
 
+
+def _none_is_empty(value: Any) -> Any:
+    return () if value is None else value  # ``depth:`` with nothing under it
+
+
 #: The spec fields this module declares, for the stages that read them (see SPEC_FIELDS there).
 AREAS_FIELD = (dict[AreaName, Area], Field(None, min_length=1))
-DEPTH_FIELD = (tuple[Depth, ...], ())
+DEPTH_FIELD = (Annotated[tuple[Depth, ...], BeforeValidator(_none_is_empty)], ())

@@ -5,6 +5,7 @@ source kinds and stages that read them (see :mod:`tactilemake.speclang.load`).""
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any
@@ -17,7 +18,29 @@ from tactilemake.speclang.yamlfile import nearest_line
 def _year(value: Any) -> Any:
     if isinstance(value, bool) or not isinstance(value, int | str):
         raise ValueError(f"expected a year such as 1506 or 'c. 1505', got {value!r}")
+    return _text(value) if isinstance(value, str) else value
+
+
+#: Longest title, artist or year text: it is printed on guide pages and written into every file.
+MAX_TEXT = 300
+#: Characters XML 1.0 cannot hold (SVG and PDF metadata would be unreadable).
+_NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]")
+
+
+def _text(value: str) -> str:
+    bad = _NOT_XML.search(value)
+    if bad:
+        raise ValueError(
+            f"holds the character U+{ord(bad.group()):04X} at position {bad.start() + 1}, "
+            "which XML (SVG) and PDF metadata cannot hold; remove it"
+        )
+    if len(value) > MAX_TEXT:
+        raise ValueError(f"is {len(value)} characters long; at most {MAX_TEXT} fit the files and pages")
     return value
+
+
+#: Text that goes into the output files (titles, names of artists).
+Text = Annotated[str, AfterValidator(_text)]
 
 
 class Frozen(BaseModel):
@@ -96,8 +119,8 @@ class SpecBase(Frozen):
     per project, from the source kinds and recipes in force)."""
 
     name: str = Field(pattern=r"^[a-z0-9][a-z0-9_-]*$")
-    title: str
-    artist: str | None = None
+    title: Text
+    artist: Text | None = None
     year: Annotated[int | str | None, PlainValidator(lambda v: v if v is None else _year(v))] = None
 
 

@@ -32,8 +32,15 @@ from typing import Any, Protocol
 from tactilemake import __version__
 from tactilemake.core.artifact import Artifact
 from tactilemake.core.digest import digest
-from tactilemake.core.errors import AreaProblem, DrawingProblem, InputProblem, RelationProblem, ScaleProblem
-from tactilemake.core.files import write_bytes, write_text
+from tactilemake.core.errors import (
+    AreaProblem,
+    DrawingProblem,
+    InputProblem,
+    RelationProblem,
+    ScaleProblem,
+    StageError,
+)
+from tactilemake.core.files import write_bytes
 
 
 class Stage(Protocol):
@@ -146,10 +153,16 @@ class TaskContext:
         self.remarks.append(("note", text))
 
     def write_text(self, rel: str, text: str) -> None:
-        write_text(self.out / rel, text)
-        self.written.append(rel)
+        self.write_bytes(rel, text.encode("utf-8"))
 
     def write_bytes(self, rel: str, data: bytes) -> None:
+        """Write one output file, after checking it parses as what its name says."""
+        from tactilemake.io.verify import check_file
+
+        try:
+            check_file(rel, data)
+        except ValueError as exc:
+            raise StageError(self.job.task, f"{exc}; not written. This is a bug, please report it") from None
         write_bytes(self.out / rel, data)
         self.written.append(rel)
 

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Annotated, Any
 
 from tactilemake.core.artifacts import LayerSet, Piece
-from tactilemake.speclang.model import PositiveMM, StageParams
+from tactilemake.core.errors import StageError
+from tactilemake.speclang.model import PositiveMM, StageParams, at_least, at_most
 from tactilemake.tasks.base import TaskContext
 from tactilemake.tasks.layer_svgs import title_values
 
@@ -17,9 +18,9 @@ FORMATS = ("pdf",)
 
 
 class Params(StageParams):
-    #: A4 landscape.
-    page_width_mm: PositiveMM = 297.0
-    page_height_mm: PositiveMM = 210.0
+    #: A4 landscape; a page needs room for a title, a list and a drawing.
+    page_width_mm: Annotated[PositiveMM, at_least(100.0), at_most(2000.0)] = 297.0
+    page_height_mm: Annotated[PositiveMM, at_least(100.0), at_most(2000.0)] = 210.0
 
 
 def values(spec: Any) -> dict[str, Any]:
@@ -27,7 +28,6 @@ def values(spec: Any) -> dict[str, Any]:
 
 
 def run(ctx: TaskContext, params: Params, layers: LayerSet) -> None:
-    from tactilemake.io.guide import guide_page_svg
     from tactilemake.io.pdf import pages_pdf
 
     by_id = {p.id: p for p in layers.pieces}
@@ -43,20 +43,34 @@ def run(ctx: TaskContext, params: Params, layers: LayerSet) -> None:
     svgs = []
     for level in sorted(pages):
         here = sorted(pages[level], key=lambda p: position[p.id])
-        svg = guide_page_svg(
-            title=ctx.values["title"],
-            layer=level,
-            width_mm=layers.width_mm,
-            height_mm=layers.height_mm,
-            below=[p for p in layers.pieces if p.role == "main" and page_of(p) == level - 1],
-            pieces=here,
-            order=[p.id for p in here],
-            page_mm=(params.page_width_mm, params.page_height_mm),
-            metadata={**ctx.metadata(), "layer": str(level)},
-        )
+        try:
+            svg = _page(ctx, params, layers, level, here, page_of)
+        except ValueError as exc:
+            raise StageError(
+                ctx.job.task,
+                f"layer {level} ({len(here)} pieces) does not fit a {params.page_width_mm:g} x "
+                f"{params.page_height_mm:g} mm guide page ({exc}); "
+                "use a larger page_width_mm and page_height_mm",
+            ) from None
         ctx.write_text(f"guide/layer-{level:02d}.svg", svg)
         svgs.append(svg)
     subject = f"spec {ctx.job.spec}, inputs-sha256 {ctx.key}"
     ctx.write_bytes(
         "guide.pdf", pages_pdf(svgs, title=f"{ctx.values['title']}: assembly guide", subject=subject)
+    )
+
+
+def _page(ctx: TaskContext, params: Params, layers: LayerSet, level: int, here: list[Piece], page_of) -> str:
+    from tactilemake.io.guide import guide_page_svg
+
+    return guide_page_svg(
+        title=ctx.values["title"],
+        layer=level,
+        width_mm=layers.width_mm,
+        height_mm=layers.height_mm,
+        below=[p for p in layers.pieces if p.role == "main" and page_of(p) == level - 1],
+        pieces=here,
+        order=[p.id for p in here],
+        page_mm=(params.page_width_mm, params.page_height_mm),
+        metadata={**ctx.metadata(), "layer": str(level)},
     )

@@ -4,11 +4,12 @@ their gluing order, and the check that the layers stacked again give back the re
 from __future__ import annotations
 
 import dataclasses
+from typing import Annotated
 
 from tactilemake.core.artifacts import AreaMap, BendGroup, Heights, LayerSet, Relief, UnnamedArea
 from tactilemake.core.constants import STACK_EPS
 from tactilemake.core.errors import StageError
-from tactilemake.speclang.model import PositiveMM, StageParams
+from tactilemake.speclang.model import PositiveMM, StageParams, at_most
 from tactilemake.tasks.base import TaskContext
 
 NAME = "layers"
@@ -22,9 +23,9 @@ SMALL_PIECE_MM2 = 10.0
 
 class Params(StageParams):
     #: Cut paths stay within this of the smoothed outline.
-    simplify_mm: PositiveMM = 0.05
+    simplify_mm: Annotated[PositiveMM, at_most(5.0)] = 0.05
     #: Height of engraved piece numbers (smaller in narrow pieces).
-    label_mm: PositiveMM = 4.0
+    label_mm: Annotated[PositiveMM, at_most(50.0)] = 4.0
 
 
 def _ids(ids: list[str], most: int = 8) -> str:

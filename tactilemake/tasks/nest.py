@@ -5,8 +5,11 @@ from __future__ import annotations
 import dataclasses
 from typing import Annotated
 
+from pydantic import model_validator
+
 from tactilemake.core.artifacts import LayerSet, Nesting
-from tactilemake.speclang.model import Flag, NonNegativeMM, PositiveMM, StageParams, at_most
+from tactilemake.core.errors import StageError
+from tactilemake.speclang.model import Flag, NonNegativeMM, PositiveMM, StageParams, at_least, at_most
 from tactilemake.tasks.base import TaskContext
 
 NAME = "nest"
@@ -16,9 +19,9 @@ MAKES = Nesting
 
 
 class Params(StageParams):
-    #: The laser's sheet of material.
-    sheet_width_mm: PositiveMM = 600.0
-    sheet_height_mm: PositiveMM = 400.0
+    #: The laser's sheet of material (no laser bed is larger than 5 m).
+    sheet_width_mm: Annotated[PositiveMM, at_most(5000.0)] = 600.0
+    sheet_height_mm: Annotated[PositiveMM, at_most(5000.0)] = 400.0
     #: Width the beam burns away.
     kerf_mm: NonNegativeMM = 0.2
     #: Material left between two pieces, on top of the kerf.
@@ -28,13 +31,37 @@ class Params(StageParams):
     #: Turn pieces by quarter turns where that saves sheets.
     rotate: Flag = True
     #: Grid of the nesting search (the result is checked exactly).
-    resolution_mm: Annotated[PositiveMM, at_most(10.0)] = 1.0
+    resolution_mm: Annotated[PositiveMM, at_least(0.05), at_most(10.0)] = 1.0
+
+    @model_validator(mode="after")
+    def _room(self) -> Params:
+        if 2 * self.margin_mm >= min(self.sheet_width_mm, self.sheet_height_mm):
+            raise ValueError(
+                f"margin_mm {self.margin_mm:g} leaves no room on a {self.sheet_width_mm:g} x "
+                f"{self.sheet_height_mm:g} mm sheet; lower margin_mm or use a larger sheet"
+            )
+        return self
+
+
+#: Most cells of one sheet's search grid (memory grows with it: about 40 bytes a cell).
+MAX_GRID_CELLS = 60_000_000
 
 
 def run(ctx: TaskContext, params: Params, layers: LayerSet) -> Nesting:
     from tactilemake.stages.nesting import nest_pieces
 
     p = params
+    big = max(
+        [(p.sheet_width_mm, p.sheet_height_mm)] + [_size(piece, p.margin_mm) for piece in layers.pieces]
+    )
+    cells = (big[0] / p.resolution_mm) * (big[1] / p.resolution_mm)
+    if cells > MAX_GRID_CELLS:
+        raise StageError(
+            ctx.job.task,
+            f"nesting a {big[0]:.0f} x {big[1]:.0f} mm sheet at resolution_mm {p.resolution_mm:g} needs a "
+            f"grid of {cells:,.0f} cells, more than the {MAX_GRID_CELLS:,} allowed; raise resolution_mm "
+            "or use smaller sheets",
+        )
     result = nest_pieces(
         layers.pieces,
         sheet_width_mm=p.sheet_width_mm,
@@ -52,3 +79,10 @@ def run(ctx: TaskContext, params: Params, layers: LayerSet) -> Nesting:
             "and got a sheet of its own; cut them from larger stock or split their areas"
         )
     return dataclasses.replace(result, sheet_mm=(p.sheet_width_mm, p.sheet_height_mm))
+
+
+def _size(piece, margin_mm: float) -> tuple[float, float]:
+    """The made-to-measure sheet a piece would need: its longer side first, as a sheet's width."""
+    lo, hi = piece.outer.min(axis=0), piece.outer.max(axis=0)
+    w, h = float(hi[0] - lo[0]) + 2 * margin_mm, float(hi[1] - lo[1]) + 2 * margin_mm
+    return (w, h)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from conftest import TASKS
+from conftest import TASKS, restore_build
 
 from tactilemake.engine import codekeys
 
@@ -59,8 +59,8 @@ def rebuilt(cli, project) -> list[str]:
     ],
 )
 def test_editing_code_reruns_exactly_the_tasks_that_run_it_and_their_downstream(
-    cli, project, edited, file, reruns
+    cli, tiny_build, edited, file, reruns
 ):
-    assert cli("-C", str(project.root), "build").code == 0
+    project = restore_build(tiny_build)  # as built; rebuilt() drops its no-op record
     edited(file)
     assert rebuilt(cli, project) == reruns

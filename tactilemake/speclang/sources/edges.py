@@ -5,9 +5,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from pydantic import Field
-
-from tactilemake.speclang.model import Frozen, Number
+from tactilemake.speclang.model import Frozen, Number, PositiveMM, at_least, at_most
 
 KEY = "edges"
 DRAWING = "edges"
@@ -21,8 +19,11 @@ class Model(Frozen):
     image: str | None = None
 
 
-_Size = (Annotated[Number, Field(gt=0)] | None, None)
-SPEC_FIELDS = {"width_mm": _Size, "pixel_mm": _Size}
+#: Bounds that keep the raster and every length derived from it finite and sane.
+SPEC_FIELDS = {
+    "width_mm": (Annotated[PositiveMM, at_most(10_000.0)] | None, None),
+    "pixel_mm": (Annotated[Number, at_least(0.01), at_most(10.0)] | None, None),
+}
 
 
 def check(spec: Any) -> list[tuple[tuple[str | int, ...], str]]:
