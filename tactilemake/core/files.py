@@ -6,6 +6,7 @@ import contextlib
 import glob
 import json
 import os
+import secrets
 from collections.abc import Iterator
 from pathlib import Path
 from typing import IO, Any
@@ -15,14 +16,29 @@ TMP_SUFFIX = ".tmp"
 NO_FSYNC_ENV = "TACTILEMAKE_NO_FSYNC"
 
 
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
 @contextlib.contextmanager
 def atomic_open(path: Path, mode: str = "wb") -> Iterator[IO[Any]]:
-    """Open a temporary sibling of ``path``; rename it over ``path`` once closed cleanly."""
+    """Open a temporary sibling of ``path``; rename it over ``path`` once closed cleanly.
+
+    Temporary names carry the writer's pid and a random part, so two processes never share
+    one; a temporary left by a killed process (its pid gone) is cleared by the next write.
+    """
     path.parent.mkdir(parents=True, exist_ok=True)
-    # A build killed mid-write leaves its temporary behind; the next write of the file clears it.
     for stale in path.parent.glob(f".{glob.escape(path.name)}.*{TMP_SUFFIX}"):
-        stale.unlink(missing_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}{TMP_SUFFIX}")
+        pid = stale.name[len(path.name) + 2 :].split(".", 1)[0]
+        if not pid.isdigit() or not _alive(int(pid)):
+            stale.unlink(missing_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.{secrets.token_hex(4)}{TMP_SUFFIX}")
     try:
         text = {} if "b" in mode else {"encoding": "utf-8", "newline": "\n"}
         with open(tmp, mode, **text) as f:  # type: ignore[call-overload]

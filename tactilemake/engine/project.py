@@ -61,7 +61,14 @@ def load_one(path: Path, project: Path, recipes: RecipeSet) -> SpecFile:
     missing = sorted(
         {f for stage in used.values() for f in stage.REQUIRES if getattr(model, f, None) is None}
     )
-    problems += [(doc.line((f,)), f, "required field is missing") for f in missing]
+    problems += [
+        (
+            doc.line((f,)),
+            f,
+            "is empty; give at least one entry" if f in spec.lines else "required field is missing",
+        )
+        for f in missing
+    ]
     if not missing:
         for stage in used.values():
             problems += [

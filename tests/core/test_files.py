@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import pytest
 
 from tactilemake.core.files import atomic_open, read_json, write_json, write_text
@@ -35,3 +37,22 @@ def test_next_write_clears_what_a_killed_writer_left(tmp_path):
     assert not stale.exists()
     assert other.exists(), "only the temporaries of the file being written are its to clear"
     assert target.read_text() == "new"
+
+
+def test_a_running_writers_temporary_is_left_alone(tmp_path):
+    """Two builds at once: one must not delete the file the other is writing."""
+    target = tmp_path / "nest.json"
+    busy = tmp_path / f".nest.json.{os.getppid()}.0a1b2c3d.tmp"  # a live process (our parent)
+    busy.write_bytes(b"being written")
+    write_text(target, "{}")
+    assert busy.exists()
+
+
+def test_fsync_is_skipped_only_when_asked(tmp_path, monkeypatch):
+    calls = []
+    monkeypatch.setattr(os, "fsync", lambda fd: calls.append(fd))
+    monkeypatch.delenv("TACTILEMAKE_NO_FSYNC")
+    write_text(tmp_path / "a.svg", "<svg/>")
+    monkeypatch.setenv("TACTILEMAKE_NO_FSYNC", "1")
+    write_text(tmp_path / "b.svg", "<svg/>")
+    assert len(calls) == 1
