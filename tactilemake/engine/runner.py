@@ -132,8 +132,8 @@ def _drop_damaged_state(project: Path, reporter: Reporter) -> None:
 
     state = paths.state_file(project)
     try:
-        if state.exists():
-            json.loads(state.read_text(encoding="utf-8"))
+        if state.exists() and not isinstance(json.loads(state.read_text(encoding="utf-8")), dict):
+            raise ValueError("not a mapping")
     except ValueError:
         state.unlink()
         reporter.say(f"{state.relative_to(project)} was damaged (an interrupted build?); rebuilding all")

@@ -15,6 +15,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import stat
 from functools import lru_cache
 from pathlib import Path
 
@@ -42,7 +43,7 @@ def _signature(path: str, digest: bool = True) -> list[int | str] | None:
     try:
         st = os.stat(path)
         sig: list[int | str] = [st.st_size, st.st_mtime_ns, st.st_ctime_ns, st.st_ino]
-        if digest and st.st_size <= DIGEST_BYTES:
+        if digest and st.st_size <= DIGEST_BYTES and stat.S_ISREG(st.st_mode):  # never a FIFO or a device
             with open(path, "rb") as f:
                 sig.append(hashlib.sha256(f.read()).hexdigest())
     except OSError:
@@ -106,6 +107,8 @@ def record(
     try:
         stamps = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError):
+        stamps = {}
+    if not isinstance(stamps, dict):  # damaged: start a new record
         stamps = {}
     stamps[_key(specs)] = {
         "code": code_digest(),

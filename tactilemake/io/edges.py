@@ -82,6 +82,7 @@ def png_size(path: Path, shown: str) -> tuple[int, int]:
     """(rows, cols) of an image, read from its header only."""
     from PIL import Image, UnidentifiedImageError
 
+    limit, Image.MAX_IMAGE_PIXELS = Image.MAX_IMAGE_PIXELS, None  # our own limit applies, just below
     try:
         with Image.open(path) as im:
             cols, rows = im.size
@@ -89,6 +90,8 @@ def png_size(path: Path, shown: str) -> tuple[int, int]:
         raise DrawingProblem(
             f"{shown} cannot be read as an image (damaged, truncated or not a PNG); export it again"
         ) from None
+    finally:
+        Image.MAX_IMAGE_PIXELS = limit
     _check_size(rows, cols, shown, "scale the image down")
     return rows, cols
 
@@ -174,7 +177,7 @@ def _subpaths(path, scale: float, limit: float = math.inf) -> list[np.ndarray]:
             continue
         x0, y0, x1, y1 = (v * scale for v in seg.bbox())
         if not (max(-x0, -y0, x1, y1) <= limit):
-            raise ValueError(f"({x0 / scale:.4g}, {y0 / scale:.4g}) to ({x1 / scale:.4g}, {y1 / scale:.4g})")
+            raise ValueError(x0, y0, x1, y1)
         n = max(2, math.ceil(seg.length(error=1e-3) * scale) + 1)
         current.append(np.asarray(seg.npoint(np.linspace(0.0, 1.0, n)), dtype=float) * scale)
     if current:
@@ -230,9 +233,10 @@ def read_svg_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
             return _subpaths(se.Path(element), scale, reach)
         except ValueError as exc:
             what = element.values.get("id") or element.__class__.__name__.lower()
+            x0, y0, x1, y1 = (v * width_mm / cols for v in exc.args)
             raise DrawingProblem(
-                f"{shown}: {what} reaches far outside the page, {exc} in user units; crop the drawing "
-                "to its page or remove the stray path"
+                f"{shown}: {what} reaches far outside the page, from ({x0:.4g}, {y0:.4g}) to "
+                f"({x1:.4g}, {y1:.4g}) mm; crop the drawing to its page or remove the stray path"
             ) from None
 
     # Bend fills first, so that strokes drawn over them stay borders.
