@@ -34,7 +34,7 @@ class Artifact:
     schema: ClassVar[int] = 1
     arrays: ClassVar[tuple[str, ...]] = ()
 
-    #: Inputs hash of the task that made it (set by the task layer when it saves the artifact).
+    #: Inputs hash of the task that made it (set by engine.execute.run_job when it saves the artifact).
     key: str = dataclasses.field(default="", kw_only=True)
 
     @classmethod

@@ -9,6 +9,7 @@ from tactilemake.core.artifacts import AreaInfo, AreaMap
 from tactilemake.core.errors import AreaProblem, InputProblem
 from tactilemake.speclang.areas import AREAS_FIELD
 from tactilemake.speclang.model import NonNegativeMM, StageParams
+from tactilemake.speclang.sources import edges
 from tactilemake.tasks.base import TaskContext
 
 NAME = "areas"
@@ -26,9 +27,7 @@ class Params(StageParams):
 def values(spec: Any) -> dict[str, Any]:
     m = spec.model
     return {
-        "edges": m.source.edges,
-        "width_mm": m.width_mm,
-        "pixel_mm": m.pixel_mm,
+        **edges.values(m),  # what the reader of the drawing depends on
         "seeds": {name: list(area.seed) for name, area in m.areas.items()},
         "bends": sorted(name for name, area in m.areas.items() if area.bend is not None),
     }

@@ -4,14 +4,14 @@ and a TaskContext (made where the task runs).
 A stage is a module that declares, at module level:
 
     NAME         the stage name recipes use ("heights")
-    DOC          one line for ``tactilemake graph``
+    DOC          one line describing the stage (the doit task's doc)
     READS        the artifact types it reads, in the order ``run`` takes them
     MAKES        the artifact type it makes (None for a writer of output files)
     TARGETS      a writer's files and folders ("sheets/"), relative to its output folder
     FORMATS      the formats a writer can be asked for (first: the default)
     Params       its frozen parameter model (pydantic), with units in the names
     SPEC_FIELDS  top-level spec fields it reads, name -> (type, default); see speclang.areas
-    REQUIRES     of those, the ones a spec must give when an output uses the stage
+    REQUIRES     spec fields (declared by any stage) a spec must give when an output uses it
     values(spec) the spec values it depends on (they enter its up-to-date key)
     files(spec)  input files named by the spec (absolute); their contents enter its key
     check(spec)  problems that need the whole spec but no input file: [(field, where, message)],

@@ -2,7 +2,8 @@
 
 A recipe names stages from here only; a spec or a recipe never names code. An installed
 package adds stages through the entry-point group ``tactilemake.stages``, each entry naming a
-stage module. Importing the catalog imports the stage modules, which import nothing heavy.
+stage module. Importing the catalog imports the stage modules, which import numpy and pydantic
+at module level and their algorithms (scipy, skimage, shapely...) only inside ``run``.
 """
 
 from __future__ import annotations
