@@ -25,7 +25,6 @@ def run_job(job: Job) -> Any:
     """doit action: run one stage; every failure becomes a doit TaskFailed with one clear message."""
     from doit.exceptions import TaskFailed
 
-    _die_with_parent()
     try:
         return _run(job)
     except InputProblem as exc:
@@ -104,21 +103,24 @@ def describe_os_error(exc: OSError) -> str:
     return f"{exc.strerror or exc}{':' + where if where else ''}" + (f"; {hint}" if hint else "")
 
 
-def _die_with_parent() -> None:
-    """In a worker process, ask the kernel to end it when the build's main process dies, so a
-    killed build leaves no worker writing into out/ (Linux; elsewhere a no-op)."""
-    if os.getpid() == _MAIN_PID or not hasattr(os, "getppid"):
-        return
+_PARENT = [os.getpid()]
+
+
+def remember_parent() -> None:
+    _PARENT[0] = os.getpid()
+
+
+def die_with_parent() -> None:
+    """In a forked worker, ask the kernel to end it when the build's main process dies, so a
+    killed build leaves no worker writing into out/ (Linux; elsewhere a no-op). Installed with
+    ``os.register_at_fork`` before doit starts its workers (see engine.runner)."""
     try:
         import ctypes
         import signal
 
         libc = ctypes.CDLL(None, use_errno=True)
         libc.prctl(1, int(signal.SIGKILL))  # PR_SET_PDEATHSIG
-        if os.getppid() == 1:  # the parent died before the call took effect
+        if os.getppid() != _PARENT[0]:  # the parent died before the call took effect
             os._exit(1)
     except (OSError, AttributeError):
         pass
-
-
-_MAIN_PID = os.getpid()

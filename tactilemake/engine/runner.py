@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -139,6 +140,19 @@ def _drop_damaged_state(project: Path, reporter: Reporter) -> None:
         reporter.say(f"{state.relative_to(project)} was damaged (an interrupted build?); rebuilding all")
 
 
+_HOOKED: list[bool] = []
+
+
+def _workers_die_with_the_build() -> None:
+    """Every process doit forks for a parallel build ends when this process dies."""
+    if _HOOKED or not hasattr(os, "register_at_fork"):
+        return
+    from tactilemake.engine.execute import die_with_parent, remember_parent
+
+    os.register_at_fork(before=remember_parent, after_in_child=die_with_parent)
+    _HOOKED.append(True)
+
+
 def run_tasks(
     tasks: list[PlannedTask], project: Path, *, jobs: int = 1, stream: IO[str] | None = None
 ) -> BuildReport:
@@ -149,6 +163,8 @@ def run_tasks(
     paths.out_root(project).mkdir(parents=True, exist_ok=True)
     reporter = Reporter(stream, len(tasks))
     _drop_damaged_state(project, reporter)
+    if tasks and jobs > 1:
+        _workers_die_with_the_build()
     if tasks:
         # No config files: a project's doit.cfg or pyproject.toml must not make doit import code.
         DoitMain(_loader(tasks, project, reporter, jobs), config_filenames=()).run(["run"])

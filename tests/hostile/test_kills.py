@@ -92,3 +92,49 @@ def test_sigterm_stops_the_build_and_says_so(tmp_path):
             proc.kill()
     assert proc.returncode in (130, 0)  # 0 only if the build had finished already
     assert "Traceback" not in rest
+
+
+def children(pid: int) -> list[int]:
+    out = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                status = (entry / "status").read_text()
+            except OSError:
+                continue
+            if f"\nPPid:\t{pid}\n" in status:
+                out.append(int(entry.name))
+    return out
+
+
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="needs /proc (Linux)")
+def test_killing_a_parallel_build_leaves_no_worker_running(tmp_path):
+    import time
+
+    from test_build_e2e import grid_project
+
+    project = grid_project(tmp_path / "proj")
+    proc = popen(project.root, "-j", "2")
+    try:
+        workers: list[int] = []
+        deadline = time.monotonic() + 60
+        while len(workers) < 2 and time.monotonic() < deadline and proc.poll() is None:
+            workers = children(proc.pid)
+            time.sleep(0.05)
+        assert len(workers) >= 2, "the build did not start its workers"
+        time.sleep(0.5)  # let them take up tasks
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        proc.stdout.close()
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and any(Path(f"/proc/{w}").exists() for w in workers):
+        time.sleep(0.1)
+    alive = [
+        w
+        for w in workers
+        if Path(f"/proc/{w}").exists() and "State:\tZ" not in Path(f"/proc/{w}/status").read_text()
+    ]
+    assert alive == [], "workers outlived the build they belonged to"
