@@ -65,8 +65,7 @@ class Artifact:
                 raise ArtifactError(f"{path} holds another schema than {cls.schema}")
             key = data.pop("key")
             data.pop("schema")
-            # Memory-mapped: a stage that reads only part of an artifact does not pay for the rest.
-            arrays = {a: read_npy(folder / f"{a}.npy", mmap=True) for a in cls.arrays}
+            arrays = {a: read_npy(folder / f"{a}.npy") for a in cls.arrays}
             return dataclasses.replace(cls.from_json(data, arrays), key=key)
         except ArtifactError:
             raise
