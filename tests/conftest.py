@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -151,6 +152,42 @@ def make_colour_project(root: Path, spec: str, rgb: np.ndarray) -> Project:
 def project(tmp_path: Path) -> Project:
     """The tiny project (see SPEC and tiny_edges), not built yet."""
     return make_project(tmp_path / "proj")
+
+
+@pytest.fixture(scope="session")
+def tiny_build(tmp_path_factory) -> tuple[Path, Path]:
+    """The tiny project built once a session: (where it was built, a copy of it as built)."""
+    home = tmp_path_factory.mktemp("tiny-build") / "proj"
+    make_project(home)
+    assert main(["-C", str(home), "build"]) == 0
+    pristine = home.with_name("as-built")
+    shutil.copytree(home, pristine, symlinks=True)
+    return home, pristine
+
+
+def restore_build(tiny_build: tuple[Path, Path]) -> Project:
+    """Put the tiny project back where it was built, as that build left it.
+
+    Back in the same place, not copied elsewhere: the build's records name absolute paths, so a
+    copy anywhere else would rebuild everything. The copy has new inodes, so the no-op record
+    (out/.tactilemake-noop.json) no longer matches; the next build checks every task instead.
+    """
+    home, pristine = tiny_build
+    if home.exists():
+        shutil.rmtree(home)
+    shutil.copytree(pristine, home, symlinks=True)
+    return Project(home)
+
+
+@pytest.fixture
+def built(tiny_build, capsys) -> Project:
+    """The tiny project, built (see :func:`restore_build`), its no-op record as fresh as right
+    after the build: the state a test would have after building it itself."""
+    project = restore_build(tiny_build)
+    capsys.readouterr()
+    assert main(["-C", str(project.root), "build"]) == 0
+    assert capsys.readouterr().out == f"built 0, up to date {len(TASKS)}, failed 0\n"
+    return project
 
 
 @dataclass

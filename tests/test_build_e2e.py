@@ -77,10 +77,9 @@ def test_build_writes_the_layered_depth_diagram(cli, project):
     ]
 
 
-def test_svg_is_at_true_scale(cli, project):
-    build(cli, project)
+def test_svg_is_at_true_scale(built):
     for index, pieces in enumerate([1, 2, 1]):
-        svg = project.output / "layers" / f"layer-{index:02d}.svg"
+        svg = built.output / "layers" / f"layer-{index:02d}.svg"
         root = ET.parse(svg).getroot()
         # 60 x 40 pixels at 0.5 mm.
         assert (root.get("width"), root.get("height"), root.get("viewBox")) == ("30mm", "20mm", "0 0 30 20")
@@ -95,11 +94,10 @@ def test_svg_size_follows_pixel_mm(cli, project):
     assert (root.get("width"), root.get("height")) == ("12mm", "8mm")
 
 
-def test_preview_shows_one_grey_per_layer(cli, project):
+def test_preview_shows_one_grey_per_layer(built):
     from PIL import Image
 
-    build(cli, project)
-    with Image.open(project.output / "preview.png") as im:
+    with Image.open(built.output / "preview.png") as im:
         assert (im.size, im.mode) == ((60, 40), "L")
         grey = np.asarray(im)
     # Layer 0 dark, the top layer white; seeds at (row, col) = (y, x).
@@ -107,11 +105,10 @@ def test_preview_shows_one_grey_per_layer(cli, project):
     assert set(np.unique(grey)) == {40, 148, 255}
 
 
-def test_areas_cover_the_whole_image(cli, project):
-    build(cli, project)
-    areas = json.loads((project.root / "out/t/.build/areas/areas.json").read_text())["labels"]
+def test_areas_cover_the_whole_image(built):
+    areas = json.loads((built.root / "out/t/.build/areas/areas.json").read_text())["labels"]
     assert [a["name"] for a in areas] == ["bg", "right", "box"]
-    assert project.manifest()["unnamed_areas"] == []
+    assert built.manifest()["unnamed_areas"] == []
     assert sum(a["area_mm2"] for a in areas) == pytest.approx(30 * 20)
     # The box's interior is 8 x 9 pixels; it gains part of its drawn border, never more.
     assert 8 * 9 * 0.25 < areas[2]["area_mm2"] < 10 * 11 * 0.25
@@ -155,100 +152,89 @@ def test_json_report(cli, project):
     assert statuses(cli, project) == dict.fromkeys(TASKS, "up-to-date")
 
 
-def test_clean_builds_are_byte_identical(cli, project, tmp_path):
-    build(cli, project)
-    first = tree_bytes(project.root / "out" / "t")
-    assert cli("-C", str(project.root), "clean").code == 0
-    build(cli, project)
-    assert tree_bytes(project.root / "out" / "t") == first
+def test_clean_builds_are_byte_identical(cli, built, tmp_path):
+    first = tree_bytes(built.root / "out" / "t")
+    assert cli("-C", str(built.root), "clean").code == 0
+    build(cli, built)
+    assert tree_bytes(built.root / "out" / "t") == first
     # The same project built elsewhere gives the same bytes too (no absolute paths inside).
     other = make_project(tmp_path / "other" / "place")
     build(cli, other)
     assert tree_bytes(other.root / "out" / "t") == first
 
 
-def test_parallel_build_gives_the_same_bytes(cli, project, tmp_path):
-    build(cli, project)
+def test_parallel_build_gives_the_same_bytes(cli, built, tmp_path):
     other = make_project(tmp_path / "parallel")
     result = build(cli, other, "-j", "2")
     assert result.out.splitlines()[-1] == f"built {len(TASKS)}, up to date 0, failed 0"
-    assert tree_bytes(other.root / "out" / "t") == tree_bytes(project.root / "out" / "t")
+    assert tree_bytes(other.root / "out" / "t") == tree_bytes(built.root / "out" / "t")
 
 
-def test_editing_a_depth_arrow_keeps_the_segmentation(cli, project):
-    build(cli, project)
-    project.edit('"box >2 bg"', '"box >3 bg"')
-    assert ran(cli, project) == TASKS[1:]
-    assert project.manifest()["heights"] == {"bg": 0, "right": 1, "box": 3}
+def test_editing_a_depth_arrow_keeps_the_segmentation(cli, built):
+    built.edit('"box >2 bg"', '"box >3 bg"')
+    assert ran(cli, built) == TASKS[1:]
+    assert built.manifest()["heights"] == {"bg": 0, "right": 1, "box": 3}
 
 
-def test_editing_pixel_mm_reruns_everything_that_reads_it(cli, project):
-    build(cli, project)
-    project.edit("pixel_mm: 0.5", "pixel_mm: 0.25")
-    assert ran(cli, project) == TASKS
-    assert project.manifest()["size_mm"] == [15.0, 10.0]
+def test_editing_pixel_mm_reruns_everything_that_reads_it(cli, built):
+    built.edit("pixel_mm: 0.5", "pixel_mm: 0.25")
+    assert ran(cli, built) == TASKS
+    assert built.manifest()["size_mm"] == [15.0, 10.0]
 
 
-def test_editing_the_edge_image_reruns_the_areas(cli, project):
-    build(cli, project)
+def test_editing_the_edge_image_reruns_the_areas(cli, built):
     border = tiny_edges()
     border[30:, 45] = True  # a wall from the bottom into the right area, not closing it
-    write_edges(project.edges, border)
-    assert ran(cli, project) == TASKS
+    write_edges(built.edges, border)
+    assert ran(cli, built) == TASKS
 
 
-def test_rewriting_the_same_edge_image_changes_nothing(cli, project):
-    build(cli, project)
-    data = project.edges.read_bytes()
-    project.edges.unlink()
-    project.edges.write_bytes(data)
-    assert ran(cli, project) == []
+def test_rewriting_the_same_edge_image_changes_nothing(cli, built):
+    data = built.edges.read_bytes()
+    built.edges.unlink()
+    built.edges.write_bytes(data)
+    assert ran(cli, built) == []
 
 
-def test_editing_the_title_rewrites_only_files_that_show_it(cli, project):
-    build(cli, project)
-    project.edit("title: Test", "title: Madonna")
-    assert ran(cli, project) == ["t:sheets", "t:layer-svgs", "t:guide", "t:manifest"]
-    assert project.manifest()["title"] == "Madonna"
+def test_editing_the_title_rewrites_only_files_that_show_it(cli, built):
+    built.edit("title: Test", "title: Madonna")
+    assert ran(cli, built) == ["t:sheets", "t:layer-svgs", "t:guide", "t:manifest"]
+    assert built.manifest()["title"] == "Madonna"
 
 
-def test_editing_layer_mm_rewrites_only_the_manifest(cli, project):
-    build(cli, project)
-    project.edit("kind: layered-depth-diagram", "kind: layered-depth-diagram\n    layer_mm: 1.5")
-    assert ran(cli, project) == ["t:manifest"]
-    assert project.manifest()["total_height_mm"] == 4.5
+def test_editing_layer_mm_rewrites_only_the_manifest(cli, built):
+    built.edit("kind: layered-depth-diagram", "kind: layered-depth-diagram\n    layer_mm: 1.5")
+    assert ran(cli, built) == ["t:manifest"]
+    assert built.manifest()["total_height_mm"] == 4.5
 
 
-def test_fewer_layers_remove_the_stale_layer_file(cli, project):
-    build(cli, project)
-    project.edit('"box >2 bg"', '"box > bg"')
-    build(cli, project)
-    assert sorted(p.name for p in (project.output / "layers").iterdir()) == ["layer-00.svg", "layer-01.svg"]
-    assert [layer["layer"] for layer in project.manifest()["layers"]] == [0, 1]
+def test_fewer_layers_remove_the_stale_layer_file(cli, built):
+    built.edit('"box >2 bg"', '"box > bg"')
+    build(cli, built)
+    assert sorted(p.name for p in (built.output / "layers").iterdir()) == ["layer-00.svg", "layer-01.svg"]
+    assert [layer["layer"] for layer in built.manifest()["layers"]] == [0, 1]
 
 
-def test_a_deleted_output_file_is_rebuilt(cli, project):
-    build(cli, project)
-    (project.output / "manifest.json").unlink()
-    assert ran(cli, project) == ["t:manifest"]
-    svg = project.output / "layers" / "layer-01.svg"
+def test_a_deleted_output_file_is_rebuilt(cli, built):
+    (built.output / "manifest.json").unlink()
+    assert ran(cli, built) == ["t:manifest"]
+    svg = built.output / "layers" / "layer-01.svg"
     before = svg.read_bytes()
     svg.unlink()
-    assert ran(cli, project) == ["t:layer-svgs"]
+    assert ran(cli, built) == ["t:layer-svgs"]
     assert svg.read_bytes() == before
 
 
-def test_a_damaged_state_file_means_a_full_rebuild(cli, project):
-    build(cli, project)
-    state = project.root / "out" / ".tactilemake-state.json"
+def test_a_damaged_state_file_means_a_full_rebuild(cli, built):
+    state = built.root / "out" / ".tactilemake-state.json"
     state.write_text(state.read_text()[:40])  # as if killed while doit saved it
-    result = build(cli, project)
+    result = build(cli, built)
     assert (
         result.out.splitlines()[0]
         == "out/.tactilemake-state.json was damaged (an interrupted build?); rebuilding all"
     )
     assert result.out.splitlines()[-1] == f"built {len(TASKS)}, up to date 0, failed 0"
-    assert build(cli, project).out == f"built 0, up to date {len(TASKS)}, failed 0\n"
+    assert build(cli, built).out == f"built 0, up to date {len(TASKS)}, failed 0\n"
 
 
 def test_two_outputs_share_the_upstream_stages(cli, project):
@@ -328,13 +314,12 @@ def test_killed_build_recovers(cli, tmp_path):
     assert build(cli, killed).out == f"built 0, up to date {len(TASKS)}, failed 0\n"
 
 
-def test_renamed_output_and_fewer_layers_leave_no_stale_files(cli, project):
-    build(cli, project)
-    old = project.output
+def test_renamed_output_and_fewer_layers_leave_no_stale_files(cli, built):
+    old = built.output
     assert (old / "layers" / "layer-02.svg").is_file()
-    project.edit("  - kind: layered-depth-diagram\n", "  - kind: layered-depth-diagram\n    name: v2\n")
-    project.edit('  - "box >2 bg"\n', '  - "box > bg"\n')  # box no longer reaches layer 2
-    build(cli, project)
+    built.edit("  - kind: layered-depth-diagram\n", "  - kind: layered-depth-diagram\n    name: v2\n")
+    built.edit('  - "box >2 bg"\n', '  - "box > bg"\n')  # box no longer reaches layer 2
+    build(cli, built)
     assert not old.exists(), "the old output folder would still hold cut files"
     new = old.parent / "v2"
     assert sorted(p.name for p in (new / "layers").iterdir()) == ["layer-00.svg", "layer-01.svg"]

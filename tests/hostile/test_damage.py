@@ -21,16 +21,6 @@ def clean(tmp_path_factory):
     return project
 
 
-@pytest.fixture
-def built(tmp_path):
-    """The tiny project, built where it stays (doit's record names files by absolute path)."""
-    from tactilemake import api
-
-    project = make_project(tmp_path / "proj")
-    assert api.build(project.root, stream=io.StringIO()).ok
-    return project
-
-
 def same_edit(path, old: bytes, new: bytes):
     """Edit ``path`` keeping its size and restoring its modification time, as rsync -a or
     cp -p would leave it."""
