@@ -179,3 +179,38 @@ def test_a_stage_that_hits_a_bug_reports_one_line_and_logs_the_traceback(cli, pr
         in result.out
     )
     assert "KeyError: 'oops'" in (project.root / "out" / ".tactilemake-errors.log").read_text()
+
+
+def test_a_layer_too_crowded_for_a_guide_page_is_a_clear_error(tmp_path):
+    import numpy as np
+
+    from tactilemake.core.artifacts import LayerSet, Piece
+    from tactilemake.core.errors import StageError
+    from tactilemake.tasks import guide
+    from tactilemake.tasks.base import Job, TaskContext
+
+    def rect(x, y):
+        return np.array([[x, y], [x + 1.5, y], [x + 1.5, y + 4], [x, y + 4]], dtype=float)
+
+    pieces = tuple(Piece(f"0.{k}", rect(2 * k % 190, 5 * (k // 95)), number=k) for k in range(1, 241))
+    layers = LayerSet(200.0, 100.0, pieces, tuple(p.id for p in pieces))
+    job = Job(
+        "t:guide",
+        "guide",
+        "t",
+        "specs/t.yaml",
+        {},
+        guide.Params(),
+        {"title": "T"},
+        (),
+        (),
+        str(tmp_path),
+        "k",
+    )
+    with pytest.raises(StageError) as err:
+        guide.run(TaskContext(job, "key"), guide.Params(), layers)
+    assert str(err.value) == (
+        "t:guide: layer 0 (240 pieces) does not fit a 297 x 210 mm guide page (page_mm (297.0, 210.0) leaves "
+        "no room for the drawing beside a list of 240 pieces); use a larger page_width_mm and page_height_mm"
+    )
+    assert not list(tmp_path.iterdir()), "nothing is written for a guide that cannot be made"
