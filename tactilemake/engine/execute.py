@@ -43,7 +43,8 @@ def run_job(job: Job) -> Any:
     except Exception as exc:  # a bug: one line for the user, the traceback in the log
         log = paths.out_root(Path(job.project)) / ERROR_LOG
         try:
-            with open(log, "a", encoding="utf-8") as f:
+            fd = os.open(log, os.O_WRONLY | os.O_APPEND | os.O_CREAT | os.O_NOFOLLOW, 0o644)
+            with os.fdopen(fd, "a", encoding="utf-8") as f:
                 f.write(f"--- {job.task}\n{traceback.format_exc()}\n")
         except OSError:
             log = Path("(log not writable)")
@@ -58,15 +59,22 @@ def _run(job: Job) -> dict[str, Any] | None:
     project, out = Path(job.project), Path(job.out)
     inputs = [kind.load(Path(folder)) for kind, folder in zip(stage.READS, job.inputs, strict=True)]
     key = job.key([a.key for a in inputs], [file_digest(Path(f)) for f in job.files])
-    ctx = TaskContext(job, key)
+    receipt = Path(job.receipt)
+    before = receipts.read(receipt)
+    pending: list[Path] = [out / f for f in stage.MAKES.files()] if stage.MAKES is not None else []
+    receipts.write_pending(receipt, before, pending, project)
+
+    def record(rel: str) -> None:  # written to the receipt before the file, for a kill in between
+        pending.append(out / rel)
+        receipts.write_pending(receipt, before, pending, project)
+
+    ctx = TaskContext(job, key, before_write=record)
     made = stage.run(ctx, job.params, *inputs)
     if made is not None:
         dataclasses.replace(made, key=key).save(out)
         written = [out / f for f in made.files()]
     else:
         written = [out / f for f in ctx.written]
-    receipt = Path(job.receipt)
-    before = receipts.read(receipt)
     if before is not None:  # fewer layers or sheets now: what this task wrote before goes
         receipts.forget_files(project, before, keep=set(written))
     receipts.write(receipt, project, job.task, job.config_key, key, written)

@@ -35,7 +35,10 @@ def read(path: Path) -> dict[str, Any] | None:
     except (OSError, ValueError):
         return None
     ok = (
-        isinstance(data, dict) and isinstance(data.get("files"), dict) and isinstance(data.get("config"), str)
+        isinstance(data, dict)
+        and isinstance(data.get("files"), dict)
+        and isinstance(data.get("config"), str)
+        and isinstance(data.get("pending", []), list)
     )
     return data if ok else None
 
@@ -46,10 +49,20 @@ def write(path: Path, project: Path, task: str, config: str, key: str, files: li
     write_text(path, text + "\n")
 
 
+def write_pending(path: Path, before: dict[str, Any] | None, pending: list[Path], project: Path) -> None:
+    """The receipt of a task that is running: no configuration (so it is not up to date), the
+    files an earlier run wrote and those this run is about to write (so they stay its own)."""
+    files = dict(before["files"]) if before else {}
+    old = list(before.get("pending", [])) if before else []
+    new = [str(p.relative_to(project)) for p in pending]
+    text = json.dumps({"task": "", "config": "", "key": "", "files": files, "pending": old + new}, indent=1)
+    write_text(path, text + "\n")
+
+
 def holds(path: Path, project: Path, config: str) -> bool:
     """Whether the receipt at ``path`` is for ``config`` and every file it lists is unchanged."""
     data = read(path)
-    if data is None or data["config"] != config:
+    if data is None or data["config"] != config or data.get("pending"):
         return False
     for rel, digest in data["files"].items():
         f = project / rel
@@ -72,7 +85,7 @@ def _inside(project: Path, f: Path) -> bool:
 def forget_files(project: Path, data: dict[str, Any], keep: set[Path] = frozenset()) -> list[Path]:  # type: ignore[assignment]
     """Delete the files a receipt lists (except ``keep``): regular files under out/ only."""
     gone = []
-    for rel in data["files"]:
+    for rel in [*data["files"], *data.get("pending", [])]:
         f = project / rel
         if f in keep or not _inside(project, f) or not f.is_file():
             continue

@@ -8,6 +8,7 @@ import time
 from pathlib import Path
 from typing import IO, Any
 
+from tactilemake.core.errors import TactileError
 from tactilemake.engine import paths, receipts
 from tactilemake.engine.plan import PlannedTask, to_doit
 from tactilemake.engine.report import BuildReport, TaskReport
@@ -101,6 +102,30 @@ class Reporter:
             self.stream.flush()
 
 
+def _content_checker():
+    """doit's md5 checker trusts an unchanged modification time; ``touch -r`` or ``cp -p``
+    restore one. This one compares the content (and the change time and inode first, which no
+    tool can restore) every time."""
+    from doit.dependency import FileChangedChecker, get_file_md5
+
+    class ContentChecker(FileChangedChecker):
+        def check_modified(self, file_path, file_stat, state):
+            if not isinstance(state, list | tuple) or len(state) != 4:
+                return True
+            ctime, ino, size, md5 = state
+            if (file_stat.st_ctime_ns, file_stat.st_ino, file_stat.st_size) == (ctime, ino, size):
+                return False
+            return size != file_stat.st_size or md5 != get_file_md5(file_path)
+
+        def get_state(self, dep, current_state):
+            st = os.stat(dep)
+            if current_state and list(current_state)[:3] == [st.st_ctime_ns, st.st_ino, st.st_size]:
+                return None
+            return [st.st_ctime_ns, st.st_ino, st.st_size, get_file_md5(dep)]
+
+    return ContentChecker
+
+
 def _loader(tasks: list[PlannedTask], project: Path, reporter: Reporter, jobs: int):
     from doit.cmd_base import TaskLoader2
     from doit.loader import generate_tasks
@@ -114,7 +139,9 @@ def _loader(tasks: list[PlannedTask], project: Path, reporter: Reporter, jobs: i
                 "verbosity": 0,
                 "num_process": jobs if jobs > 1 else 0,
                 "par_type": "process",
-                "check_file_uptodate": "md5",
+                "check_file_uptodate": _content_checker(),
+                # A failed task stops only what depends on it; every failure is reported at once.
+                "continue": True,
             }
 
         def load_tasks(self, cmd, pos_args):
@@ -133,8 +160,15 @@ def _drop_damaged_state(project: Path, reporter: Reporter) -> None:
 
     state = paths.state_file(project)
     try:
-        if state.exists() and not isinstance(json.loads(state.read_text(encoding="utf-8")), dict):
-            raise ValueError("not a mapping")
+        if state.is_symlink() or (state.exists() and not state.is_file()):
+            raise TactileError(
+                f"{state.relative_to(project)} is not a plain file; tactilemake keeps its records only "
+                "in plain files of out/: delete it"
+            )
+        if state.exists():
+            data = json.loads(state.read_text(encoding="utf-8"))
+            if not isinstance(data, dict) or not all(isinstance(v, dict) for v in data.values()):
+                raise ValueError("not a mapping of task records")
     except ValueError:
         state.unlink()
         reporter.say(f"{state.relative_to(project)} was damaged (an interrupted build?); rebuilding all")

@@ -64,12 +64,30 @@ def _path(project: Path) -> Path:
     return project / OUT_DIR / STAMP
 
 
+def _read(path: Path) -> object:
+    """The record file's JSON, or None: never a FIFO, a device, a link or a huge file."""
+    try:
+        st = os.lstat(path)
+        if not stat.S_ISREG(st.st_mode) or st.st_size > 64 << 20:
+            return None
+        return json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+
+
 def still_built(project: Path, specs: list[Path]) -> list[str] | None:
     """Task names of the last successful build of ``specs`` if nothing changed since; else None."""
     try:
-        entry = json.loads(_path(project).read_text(encoding="utf-8"))[_key(specs)]
-    except (OSError, ValueError, KeyError, TypeError):
+        return _still_built(project, specs)
+    except (KeyError, TypeError, AttributeError, ValueError):  # a record of another shape
         return None
+
+
+def _still_built(project: Path, specs: list[Path]) -> list[str] | None:
+    record = _read(_path(project))
+    if not isinstance(record, dict) or not isinstance(record.get(_key(specs)), dict):
+        return None
+    entry = record[_key(specs)]
     if entry.get("code") != code_digest() or entry.get("recipes") != _recipe_files(project):
         return None
     for path, sig in entry["read"].items():
@@ -78,7 +96,8 @@ def still_built(project: Path, specs: list[Path]) -> list[str] | None:
     wrote = entry["wrote"]
     if not isinstance(wrote, dict) or any(_signature(p, digest=False) != sig for p, sig in wrote.items()):
         return None
-    return entry["tasks"]
+    tasks = entry["tasks"]
+    return tasks if isinstance(tasks, list) and all(isinstance(t, str) for t in tasks) else None
 
 
 def snapshot(project: Path, specs: list[Path], read: list[str]) -> dict[str, list[int | str] | None]:
@@ -104,10 +123,7 @@ def record(
     from tactilemake.core.files import write_text
 
     path = _path(project)
-    try:
-        stamps = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        stamps = {}
+    stamps = _read(path)
     if not isinstance(stamps, dict):  # damaged: start a new record
         stamps = {}
     stamps[_key(specs)] = {

@@ -24,6 +24,7 @@ validate``). A module missing something gets the defaults of :data:`DEFAULTS`.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
@@ -128,6 +129,9 @@ class TaskContext:
     key: str  # inputs hash: configuration, code and every input's content
     remarks: list[tuple[str, str]] = field(default_factory=list)  # ("warning" | "note", text)
     written: list[str] = field(default_factory=list)  # files written, relative to the folder
+    #: Called with each file's relative path before it is written (the engine records it, so a
+    #: build killed right after the write still knows the file is its own).
+    before_write: Callable[[str], None] | None = None
 
     @property
     def out(self) -> Path:
@@ -163,6 +167,8 @@ class TaskContext:
             check_file(rel, data)
         except ValueError as exc:
             raise StageError(self.job.task, f"{exc}; not written. This is a bug, please report it") from None
+        if self.before_write is not None:
+            self.before_write(rel)
         write_bytes(self.out / rel, data)
         self.written.append(rel)
 
