@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 import sys
 import time
@@ -140,8 +142,6 @@ def _loader(tasks: list[PlannedTask], project: Path, reporter: Reporter, jobs: i
                 "num_process": jobs if jobs > 1 else 0,
                 "par_type": "process",
                 "check_file_uptodate": _content_checker(),
-                # A failed task stops only what depends on it; every failure is reported at once.
-                "continue": True,
             }
 
         def load_tasks(self, cmd, pos_args):
@@ -187,6 +187,14 @@ def _workers_die_with_the_build() -> None:
     _HOOKED.append(True)
 
 
+def _hint(line: str) -> str:
+    if "No space left" in line or "Disk quota" in line:
+        return "; the disk is full; free some space and build again"
+    if "Permission denied" in line or "Read-only" in line:
+        return "; tactilemake must be able to write out/"
+    return ""
+
+
 def run_tasks(
     tasks: list[PlannedTask], project: Path, *, jobs: int = 1, stream: IO[str] | None = None
 ) -> BuildReport:
@@ -201,7 +209,16 @@ def run_tasks(
         _workers_die_with_the_build()
     if tasks:
         # No config files: a project's doit.cfg or pyproject.toml must not make doit import code.
-        DoitMain(_loader(tasks, project, reporter, jobs), config_filenames=()).run(["run"])
+        # doit prints its own traceback for an error outside a task (its state file on a full
+        # disk): keep what it prints, and say it in one line instead.
+        said = io.StringIO()
+        with contextlib.redirect_stderr(said):
+            code = DoitMain(_loader(tasks, project, reporter, jobs), config_filenames=()).run(["run"])
+        if code == 3:
+            last = [line for line in said.getvalue().splitlines() if line.strip()][-1:] or ["(no message)"]
+            raise TactileError(f"the build could not finish: {last[0]}{_hint(last[0])}")
+        if said.getvalue():
+            sys.stderr.write(said.getvalue())
     # Tasks doit never reached (upstream failed) count as failed too.
     seen = {t.name for t in reporter.report.tasks}
     for task in tasks:
@@ -249,8 +266,6 @@ def forget(tasks: list[PlannedTask], project: Path) -> None:
     if not tasks or not paths.state_file(project).exists():
         return
     reporter = Reporter(sys.stderr, 0)
-    import contextlib
-    import io
 
     with contextlib.redirect_stdout(io.StringIO()):
         DoitMain(_loader(tasks, project, reporter, 1), config_filenames=()).run(
