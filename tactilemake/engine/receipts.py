@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import os
+from collections.abc import Collection
 from pathlib import Path
 from typing import Any
 
@@ -82,7 +83,7 @@ def _inside(project: Path, f: Path) -> bool:
         return False
 
 
-def forget_files(project: Path, data: dict[str, Any], keep: set[Path] = frozenset()) -> list[Path]:  # type: ignore[assignment]
+def forget_files(project: Path, data: dict[str, Any], keep: Collection[Path] = frozenset()) -> list[Path]:
     """Delete the files a receipt lists (except ``keep``): regular files under out/ only."""
     gone = []
     for rel in [*data["files"], *data.get("pending", [])]:

@@ -24,7 +24,7 @@ validate``). A module missing something gets the defaults of :data:`DEFAULTS`.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
@@ -116,7 +116,7 @@ class Job:
     project: str = ""  # the project directory (absolute)
     receipt: str = ""  # where the task records what it wrote (see tactilemake.engine.receipts)
 
-    def key(self, upstream_keys: list[str] = (), file_digests: list[str] = ()) -> str:  # type: ignore[assignment]
+    def key(self, upstream_keys: Sequence[str] = (), file_digests: Sequence[str] = ()) -> str:
         """Hash of everything the output depends on: configuration and input contents."""
         return digest([__version__, self.config_key, list(upstream_keys), list(file_digests)])
 
@@ -171,6 +171,12 @@ class TaskContext:
             self.before_write(rel)
         write_bytes(self.out / rel, data)
         self.written.append(rel)
+
+
+def identity_values(spec: Any) -> dict[str, Any]:
+    """The exhibit's identity, which every writer puts into its files (a writer's ``values``)."""
+    m = spec.model
+    return {"name": m.name, "title": m.title, "artist": m.artist, "year": m.year}
 
 
 def spec_field(problem: InputProblem, drawing_field: str = "source") -> str:

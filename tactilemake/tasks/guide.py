@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import Annotated
 
 from tactilemake.core.artifacts import LayerSet, Piece
 from tactilemake.core.errors import StageError
 from tactilemake.speclang.model import PositiveMM, StageParams, at_least, at_most
-from tactilemake.tasks.base import TaskContext
-from tactilemake.tasks.layer_svgs import title_values
+from tactilemake.tasks.base import TaskContext, identity_values
 
 NAME = "guide"
 DOC = "assembly guide: a page per layer (SVG, and all pages as one PDF) with the gluing order"
@@ -23,8 +22,7 @@ class Params(StageParams):
     page_height_mm: Annotated[PositiveMM, at_least(100.0), at_most(2000.0)] = 210.0
 
 
-def values(spec: Any) -> dict[str, Any]:
-    return title_values(spec)
+values = identity_values
 
 
 def run(ctx: TaskContext, params: Params, layers: LayerSet) -> None:

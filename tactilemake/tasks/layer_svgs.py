@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 from tactilemake.core.artifacts import LayerSet
 from tactilemake.speclang.model import PositiveMM, StageParams
-from tactilemake.tasks.base import TaskContext
+from tactilemake.tasks.base import TaskContext, identity_values
 
 NAME = "layer-svgs"
 DOC = "one SVG per layer at true mm scale: red hairline cuts, blue engraving"
@@ -21,14 +19,7 @@ class Params(StageParams):
     engrave_stroke_mm: PositiveMM = 0.2
 
 
-def values(spec: Any) -> dict[str, Any]:
-    return title_values(spec)
-
-
-def title_values(spec: Any) -> dict[str, Any]:
-    """The identity of the exhibit, which every writer puts into its files."""
-    m = spec.model
-    return {"name": m.name, "title": m.title, "artist": m.artist, "year": m.year}
+values = identity_values
 
 
 def layer_file(layer: int, role: str) -> str:

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import json
-from typing import Annotated, Any
+from typing import Annotated
 
 from tactilemake import __version__
 from tactilemake.core.artifacts import Heights, LayerSet, Nesting
 from tactilemake.speclang.model import PositiveMM, StageParams, at_most
-from tactilemake.tasks.base import TaskContext
-from tactilemake.tasks.layer_svgs import layer_file, title_values
+from tactilemake.tasks.base import TaskContext, identity_values
+from tactilemake.tasks.layer_svgs import layer_file
 
 NAME = "manifest"
 DOC = "manifest.json: layers, areas per layer, pieces, sheet size"
@@ -23,8 +23,7 @@ class Params(StageParams):
     layer_mm: Annotated[PositiveMM, at_most(50.0)] = 1.0
 
 
-def values(spec: Any) -> dict[str, Any]:
-    return title_values(spec)
+values = identity_values
 
 
 def run(ctx: TaskContext, params: Params, layers: LayerSet, heights: Heights, nesting: Nesting) -> None:

@@ -2,12 +2,9 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 from tactilemake.core.artifacts import LayerSet, Nesting
 from tactilemake.speclang.model import PositiveMM, StageParams
-from tactilemake.tasks.base import TaskContext
-from tactilemake.tasks.layer_svgs import title_values
+from tactilemake.tasks.base import TaskContext, identity_values
 
 NAME = "sheets"
 DOC = "nested cut sheets for the laser: SVG and DXF, red hairline cuts, blue engraving"
@@ -22,8 +19,7 @@ class Params(StageParams):
     engrave_stroke_mm: PositiveMM = 0.2
 
 
-def values(spec: Any) -> dict[str, Any]:
-    return title_values(spec)
+values = identity_values
 
 
 def run(ctx: TaskContext, params: Params, layers: LayerSet, nesting: Nesting) -> None:
