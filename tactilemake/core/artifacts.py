@@ -146,12 +146,18 @@ class Relief(Artifact):
 
 @dataclass(frozen=True)
 class Label:
-    """An engraved piece number: text centred on (x_mm, y_mm), cap height ``height_mm``."""
+    """An engraved piece number: text centred on (x_mm, y_mm), cap height ``height_mm``.
+
+    ``underside``: engraved on the face that is glued down, because nothing above would hide
+    it on top. The piece then lies mirrored on the sheet (see :class:`Placement`), the number
+    reads true as cut, and the workshop turns the piece over before gluing it.
+    """
 
     text: str
     x_mm: float
     y_mm: float
     height_mm: float
+    underside: bool = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,6 +214,7 @@ def _piece_json(p: Piece) -> dict[str, Any]:
             "x_mm": round(float(p.label.x_mm), 3),
             "y_mm": round(float(p.label.y_mm), 3),
             "height_mm": round(p.label.height_mm, 2),
+            "underside": p.label.underside,
         },
         "outer": _ring(p.outer),
         "holes": [_ring(h) for h in p.holes],
@@ -232,7 +239,7 @@ def _piece(d: dict[str, Any]) -> Piece:
         supports=tuple(d["supports"]),
         label=None
         if label is None
-        else Label(label["text"], label["x_mm"], label["y_mm"], label["height_mm"]),
+        else Label(label["text"], label["x_mm"], label["y_mm"], label["height_mm"], label["underside"]),
     )
 
 
@@ -257,7 +264,7 @@ class LayerSet(Artifact):
     """Every piece of every layer, the gluing order and the re-stacking check."""
 
     name = "layers"
-    schema = 2
+    schema = 3
 
     width_mm: float
     height_mm: float
@@ -311,11 +318,13 @@ class LayerSet(Artifact):
 
 @dataclass(frozen=True)
 class Placement:
-    """Where a piece goes: rotate about the origin by ``rotation_deg``, then translate.
+    """Where a piece goes: mirror if asked, rotate about the origin by ``rotation_deg``, then translate.
 
-    A point ``p`` of the piece lands at ``R @ p + (dx_mm, dy_mm)`` on sheet ``sheet``, with
-    ``R = [[cos a, -sin a], [sin a, cos a]]``. In the y-down sheet frame a positive angle
-    turns the piece clockwise as seen on screen. See :func:`place`.
+    A point ``p`` of the piece lands at ``R @ M @ p + (dx_mm, dy_mm)`` on sheet ``sheet``, with
+    ``R = [[cos a, -sin a], [sin a, cos a]]`` and ``M = diag(-1, 1)`` when ``mirrored`` (the
+    identity otherwise). In the y-down sheet frame a positive angle turns the piece clockwise
+    as seen on screen. A mirrored piece is cut face down: the workshop turns it over before
+    gluing. See :func:`place`.
     """
 
     id: str
@@ -323,6 +332,7 @@ class Placement:
     rotation_deg: float
     dx_mm: float
     dy_mm: float
+    mirrored: bool = False
 
 
 @dataclass(frozen=True)
@@ -342,7 +352,7 @@ class Nesting(Artifact):
     """Pieces placed on sheets of material."""
 
     name = "nest"
-    schema = 2
+    schema = 3
 
     sheets: tuple[Sheet, ...]
     utilisation: float  # all piece area / all sheet area, made-to-measure sheets included
@@ -383,6 +393,7 @@ class Nesting(Artifact):
                             "rotation_deg": pl.rotation_deg,
                             "dx_mm": round(pl.dx_mm, 4),
                             "dy_mm": round(pl.dy_mm, 4),
+                            "mirrored": pl.mirrored,
                         }
                         for pl in sh.placements
                     ],
@@ -399,7 +410,7 @@ class Nesting(Artifact):
                 sh["width_mm"],
                 sh["height_mm"],
                 tuple(
-                    Placement(pl["id"], sh["index"], pl["rotation_deg"], pl["dx_mm"], pl["dy_mm"])
+                    Placement(pl["id"], sh["index"], pl["rotation_deg"], pl["dx_mm"], pl["dy_mm"], pl["mirrored"])
                     for pl in sh["placements"]
                 ),
                 sh["utilisation"],
@@ -445,4 +456,6 @@ def place(points: np.ndarray, placement: Placement) -> np.ndarray:
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     c, s = cos_sin(placement.rotation_deg)
     x, y = pts[:, 0], pts[:, 1]
+    if placement.mirrored:
+        x = -x
     return np.column_stack([c * x - s * y + placement.dx_mm, s * x + c * y + placement.dy_mm])
