@@ -108,7 +108,15 @@ def test_build_writes_every_output(built):
 
 def test_manifest_heights_groups_and_layers(built):
     manifest = built.manifest()
-    assert manifest["heights"] == HEIGHTS
+    # Bend areas: the lowest and highest height their surface reaches (ramp: from the floor at
+    # 0 to the table at 2; the cuff one layer above the ramp; the planar slope from 0 to 2).
+    heights = manifest["heights"]
+    assert {k: v for k, v in heights.items() if k not in ("ramp", "cuff", "slope")} == {
+        k: v for k, v in HEIGHTS.items() if k not in ("ramp", "cuff", "slope")
+    }
+    for area, (low, high) in {"ramp": (0, 2), "cuff": (1, 3), "slope": (0, 2)}.items():
+        lo, hi = heights[area]
+        assert low <= lo < hi <= high and hi - lo > 0.8 * (high - low - 1), (area, lo, hi)
     assert manifest["bend_groups"] == [
         {"areas": ["floor", "ramp", "cuff", "table"], "base_layer": 0, "candidates": [0, 2]},
         {"areas": ["low", "slope", "high"], "base_layer": 0, "candidates": [0, 2]},
@@ -120,7 +128,10 @@ def test_manifest_heights_groups_and_layers(built):
         (0, "support", "layers/layer-00s.svg", []),
         (1, "main", "layers/layer-01.svg", []),
     ]
-    assert manifest["total_height_mm"] == 2.0
+    # The highest top: the cuff, one layer over the ramp where the ramp is highest, and its
+    # own layer (1 mm): above the table's 3 mm.
+    assert manifest["total_height_mm"] == pytest.approx(heights["cuff"][1] + 1, abs=1e-3)
+    assert manifest["total_height_mm"] > 3.0
 
 
 def test_verify_figures_and_gluing_order(built):
@@ -339,6 +350,6 @@ def test_bend_settings_given_twice_must_agree(cli, tmp_path, cuff, message):
     project = make_colour_project(tmp_path / "p", SPEC.replace("[42, 18]", cuff), drawing())
     if message is None:
         assert cli("-C", str(project.root), "build").code == 0
-        assert project.manifest()["heights"] == HEIGHTS
+        assert project.manifest()["heights"]["table"] == HEIGHTS["table"]
     else:
         failed_build(cli, project, "relief", message)

@@ -62,7 +62,11 @@ def test_the_example_has_a_planar_bend_a_bend_with_t_and_a_discontinuity_on_a_be
     # mary_cuff_right > mary_arm_right: two areas of one bend, the cuff one layer up (relative).
     assert "mary_cuff_right > mary_arm_right" in spec()["depth"]
     assert any({"mary_cuff_right", "mary_arm_right"} <= g for g in groups)
-    assert (m["heights"]["mary_arm_right"], m["heights"]["mary_cuff_right"]) == (0, 1)
+    offsets = json.loads(cache(built, "heights", "heights.json").read_text())["heights"]
+    assert (offsets["mary_arm_right"], offsets["mary_cuff_right"]) == (0, 1)
+    # The manifest gives each bend area the range of heights its surface reaches.
+    (arm_lo, arm_hi), (cuff_lo, cuff_hi) = m["heights"]["mary_arm_right"], m["heights"]["mary_cuff_right"]
+    assert arm_lo < arm_hi and cuff_lo < cuff_hi and arm_lo + 1 <= cuff_lo + 1e-3
     # The cuff rides on a second bent piece, one layer above the arm's sheet on its base layer.
     (arm_group,) = [g for g in m["bend_groups"] if "mary_arm_right" in g["areas"]]
     base = arm_group["base_layer"]
@@ -84,7 +88,8 @@ def test_restacking_reproduces_the_solved_relief(built):
     table = json.loads(cache(built, "areas", "areas.json").read_text())
     assert relief.shape == labels.shape == tuple(table["shape"])
     names = [a["name"] for a in table["labels"]]
-    height = np.array([0] + [m["heights"][n] for n in names])
+    solved = json.loads(cache(built, "heights", "heights.json").read_text())["heights"]
+    height = np.array([0] + [solved[n] for n in names])
     in_group = np.zeros(len(names) + 1, dtype=bool)
     for g in m["bend_groups"]:
         in_group[[names.index(n) + 1 for n in g["areas"]]] = True
@@ -92,7 +97,12 @@ def test_restacking_reproduces_the_solved_relief(built):
     # Outside the bend groups the relief is each area's solved height.
     assert (relief[outside] == height[labels][outside]).all()
     # Inside, bends stay between the lowest and highest layer of their groups' areas.
-    assert relief[~outside].min() >= 0 and relief.max() <= max(m["heights"].values()) + 1
+    assert relief[~outside].min() >= 0 and relief.max() <= max(solved.values()) + 1
+    # The manifest's bend ranges are the relief's own.
+    for name, value in m["heights"].items():
+        if isinstance(value, list):
+            on = labels == names.index(name) + 1
+            assert value == [round(float(relief[on].min()), 3), round(float(relief[on].max()), 3)]
 
 
 def raster(piece: dict, shape: tuple[int, int], pixel_mm: float) -> np.ndarray:

@@ -118,7 +118,14 @@ def built(tmp_path_factory):
 def test_the_bends_join_their_seam_neighbours_only(built):
     project, groups, expected = built
     manifest = project.manifest()
-    assert manifest["heights"] == expected
+    solved = json.loads((project.root / "out" / "t" / ".build" / "heights" / "heights.json").read_text())
+    assert solved["heights"] == expected
+    # In the manifest each bend reaches from its low neighbour's layer (0) nearly to the high one's (2).
+    for name, value in manifest["heights"].items():
+        if isinstance(value, list):
+            assert expected[name] == 0 and 0 <= value[0] < 0.1 and 1.9 < value[1] <= 2, (name, value)
+        else:
+            assert value == expected[name]
     got = [(sorted(g["areas"]), g["base_layer"], g["candidates"]) for g in manifest["bend_groups"]]
     assert got == sorted((sorted(g), 0, [0, 2]) for g in groups)
 

@@ -273,6 +273,10 @@ class LayerSet(Artifact):
     bend_groups: tuple[BendGroup, ...] = ()
     verify: dict[str, float] = field(default_factory=dict)
     unnamed: tuple[UnnamedArea, ...] = ()
+    #: Lowest and highest height (layers) of the top surface on each bend area.
+    bend_ranges: dict[str, tuple[float, float]] = field(default_factory=dict)
+    #: Height of the re-stacked top surface above the bottom of layer 0, in layers.
+    top_layers: float = 0.0
 
     def sheets(self) -> list[tuple[int, str]]:
         """(layer, role) of every layer sheet, in order."""
@@ -294,6 +298,8 @@ class LayerSet(Artifact):
             "unnamed": [
                 {"name": u.name, "at_mm": list(u.at_mm), "area_mm2": u.area_mm2} for u in self.unnamed
             ],
+            "bend_ranges": {k: list(v) for k, v in self.bend_ranges.items()},
+            "top_layers": self.top_layers,
             "pieces": [_piece_json(p) for p in self.pieces],
         }
 
@@ -310,6 +316,8 @@ class LayerSet(Artifact):
             ),
             verify=data["verify"],
             unnamed=tuple(UnnamedArea(u["name"], tuple(u["at_mm"]), u["area_mm2"]) for u in data["unnamed"]),
+            bend_ranges={k: (v[0], v[1]) for k, v in data["bend_ranges"].items()},
+            top_layers=data["top_layers"],
         )
 
 
@@ -410,7 +418,9 @@ class Nesting(Artifact):
                 sh["width_mm"],
                 sh["height_mm"],
                 tuple(
-                    Placement(pl["id"], sh["index"], pl["rotation_deg"], pl["dx_mm"], pl["dy_mm"], pl["mirrored"])
+                    Placement(
+                        pl["id"], sh["index"], pl["rotation_deg"], pl["dx_mm"], pl["dy_mm"], pl["mirrored"]
+                    )
                     for pl in sh["placements"]
                 ),
                 sh["utilisation"],

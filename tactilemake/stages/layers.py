@@ -51,6 +51,9 @@ class Layers:
     top: np.ndarray  # (H, W) float32: re-stacked top surface height (layers), for verification
     #: Per layer and role: (level, role, piece number map, local height map), subsampled alike.
     stacks: tuple[tuple[int, str, np.ndarray, np.ndarray], ...]
+    #: Largest height difference (layers) across a black border that a piece keeps joined:
+    #: the sheet would have to stretch there (see :func:`_stretch`); 0 when every one is cut.
+    stretch: float = 0.0
 
 
 def _pairs(labels: np.ndarray, cut: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -366,21 +369,19 @@ def extract_layers(
         labels, heights, is_bend, group, names, cut, min_contact_px=int(np.ceil(MIN_CONTACT_MM / pixel_mm))
     )
     count, maps = layer_maps(relief.astype(np.float32), labels, groups, thickness)
-    # A black border between a bend area and any other area is a cut, whatever the heights
-    # on either side (inside a bend, only red borders keep the sheet whole).
+    # Every black border that touches a bend is a cut, whatever the heights on either side:
+    # between a bend area and any other area, and within one bend area (the walls between the
+    # turns of a spiral). Inside a bend, only red borders keep the sheet whole.
     bend_px = is_bend[labels]
     apart = None
     if cut is not None and bend_px.any():
-
-        def across(a: tuple, b: tuple) -> np.ndarray:
-            return (cut[a] | cut[b]) & (labels[a] != labels[b]) & (bend_px[a] | bend_px[b])
-
-        apart = (across(np.s_[:, :-1], np.s_[:, 1:]), across(np.s_[:-1, :], np.s_[1:, :]))
+        apart = _black_cuts(labels, cut, bend_px)
     top = np.full(relief.shape, -np.inf, dtype=np.float32)
     step = 4 if labels.size > 1_000_000 else 1
     min_part = int(MIN_PART_MM2 / pixel_mm**2)
     pieces: list[Piece] = []
     stacks = []
+    stretch = 0.0
     parts = maps(0)
     for level in range(count):
         above = maps(level + 1) if level + 1 < count else None
@@ -402,12 +403,111 @@ def extract_layers(
                 else np.zeros(plab[::step, ::step].shape, dtype=np.float32)
             )
             stacks.append((level, role, plab[::step, ::step].copy(), coarse_local.copy()))
-            pieces += _cut(plab, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm, names)
+            if local is not None or near_bend is not None:
+                stretch = max(stretch, _stretch(plab, local, near_bend, cut))
+            pieces += _cut(
+                plab, local, near_bend, labels, covered, level, role, pixel_mm, simplify_mm, label_mm, names
+            )
         parts = above or []
-    return Layers(tuple(pieces), tuple(groups), thickness.astype(np.int32), top, tuple(stacks))
+    return Layers(tuple(pieces), tuple(groups), thickness.astype(np.int32), top, tuple(stacks), stretch)
 
 
-def _cut(plab, local, labels, covered, level, role, pixel_mm, simplify_mm, label_mm, names) -> list[Piece]:
+def _black_cuts(labels: np.ndarray, cut: np.ndarray, bend_px: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Links (horizontal (H, W-1), vertical (H-1, W) bool) across a black border at a bend.
+
+    Between two areas the cut runs where the area labels change (borders take the label of
+    the nearest area). Within one bend area it runs along the middle of the black border:
+    where two neighbouring pixels have their nearest open (not black) pixels on opposite
+    sides of it, as far apart as the border is wide.
+    """
+    from scipy import ndimage
+
+    def across(a: tuple, b: tuple) -> np.ndarray:
+        return (cut[a] | cut[b]) & (labels[a] != labels[b]) & (bend_px[a] | bend_px[b])
+
+    links = [across(np.s_[:, :-1], np.s_[:, 1:]), across(np.s_[:-1, :], np.s_[1:, :])]
+    walls = cut & bend_px
+    if not walls.any():
+        return links[0], links[1]
+    rows, cols = ndimage.find_objects(walls.astype(np.uint8))[0]
+    pad = 64  # open pixels beside the widest border considered (13 mm at 0.2 mm/px)
+    box = (
+        slice(max(rows.start - pad, 0), rows.stop + pad),
+        slice(max(cols.start - pad, 0), cols.stop + pad),
+    )
+    black, lab, bend = cut[box], labels[box], bend_px[box]
+    depth, (ir, ic) = ndimage.distance_transform_edt(black, return_indices=True)
+    # Both sides of the border belong to the area itself (not a tie with a neighbour's side).
+    own = lab[ir, ic] == lab
+    for i, (a, b) in enumerate(((np.s_[:, :-1], np.s_[:, 1:]), (np.s_[:-1, :], np.s_[1:, :]))):
+        gap2 = (ir[a] - ir[b]).astype(np.float64) ** 2 + (ic[a] - ic[b]).astype(np.float64) ** 2
+        width = 0.75 * (depth[a] + depth[b] + 1)
+        middle = (black[a] | black[b]) & (lab[a] == lab[b]) & bend[a] & own[a] & own[b]
+        middle &= (gap2 >= 4) & (gap2 >= width**2)
+        links[i][box[0], box[1]][: middle.shape[0], : middle.shape[1]] |= middle
+    return links[0], links[1]
+
+
+def _inner_cuts(inside, local, apart, rs, cs):
+    """Cut links inside one piece (its bounding box ``rs, cs``): height jumps and black borders.
+
+    Returns (cut_h, cut_v, black_h, black_v), the last two the black-border links alone.
+    """
+    h_pair = inside[:, :-1] & inside[:, 1:]
+    v_pair = inside[:-1, :] & inside[1:, :]
+    if apart is not None:
+        black_h = h_pair & apart[0][rs, cs][:, : h_pair.shape[1]]
+        black_v = v_pair & apart[1][rs, cs][: v_pair.shape[0], :]
+    else:
+        black_h, black_v = np.zeros_like(h_pair), np.zeros_like(v_pair)
+    cut_h, cut_v = black_h.copy(), black_v.copy()
+    if local is not None:
+        lc = local[rs, cs]
+        cut_h |= h_pair & (np.abs(lc[:, :-1] - lc[:, 1:]) >= CUT_STEP)
+        cut_v |= v_pair & (np.abs(lc[:-1, :] - lc[1:, :]) >= CUT_STEP)
+    return cut_h, cut_v, black_h, black_v
+
+
+#: Height differences (layers) across a joined black border below this need no stretching.
+STRETCH_EPS = 0.1
+
+
+def _stretch(plab: np.ndarray, local: np.ndarray | None, apart, cut: np.ndarray | None) -> float:
+    """Largest height difference across a black border that a piece keeps joined.
+
+    The check behind the cut rule of :func:`_black_cuts`, from the result: two neighbouring
+    pixels of one piece whose link is not cut, one of them black, whose nearest open pixels
+    lie apart (on two sides of the border) and whose local heights differ by more than
+    ``STRETCH_EPS``: a sheet joined there would have to stretch to take both heights.
+    """
+    from scipy import ndimage
+
+    if local is None or cut is None or not cut.any():
+        return 0.0
+    box = ndimage.find_objects((cut & (plab > 0)).astype(np.uint8))
+    if not box:
+        return 0.0
+    rows, cols = box[0]
+    sl = (slice(max(rows.start - 64, 0), rows.stop + 64), slice(max(cols.start - 64, 0), cols.stop + 64))
+    lab, black, h = plab[sl], cut[sl], local[sl]
+    _, (ir, ic) = ndimage.distance_transform_edt(black, return_indices=True)
+    worst = 0.0
+    for i, (a, b) in enumerate(((np.s_[:, :-1], np.s_[:, 1:]), (np.s_[:-1, :], np.s_[1:, :]))):
+        joined = (lab[a] == lab[b]) & (lab[a] > 0) & (black[a] | black[b])
+        jump = np.abs(h[a] - h[b])
+        joined &= jump < CUT_STEP
+        if apart is not None:
+            joined &= ~apart[i][sl][: joined.shape[0], : joined.shape[1]]
+        apart_px = np.maximum(np.abs(ir[a] - ir[b]), np.abs(ic[a] - ic[b])) >= 2
+        bad = joined & apart_px & (jump > STRETCH_EPS)
+        if bad.any():
+            worst = max(worst, float(jump[bad].max()))
+    return worst
+
+
+def _cut(
+    plab, local, apart, labels, covered, level, role, pixel_mm, simplify_mm, label_mm, names
+) -> list[Piece]:
     from scipy import ndimage
 
     out = []
@@ -425,18 +525,18 @@ def _cut(plab, local, labels, covered, level, role, pixel_mm, simplify_mm, label
             tolerance_mm=simplify_mm,
         )
         vals = local[rs, cs][inside] if local is not None else np.zeros(1, dtype=np.float32)
-        slits: tuple[np.ndarray, ...] = ()
-        if np.abs(vals).max() > 1e-6:
-            slits = tuple(
-                trace_slits(
-                    inside,
-                    local[rs, cs],
-                    CUT_STEP,
-                    pixel_mm=pixel_mm,
-                    origin=(rs.start, cs.start),
-                    tolerance_mm=simplify_mm,
-                )
+        cut_h, cut_v, black_h, black_v = _inner_cuts(inside, local, apart, rs, cs)
+        slits = tuple(
+            trace_slits(
+                cut_h,
+                cut_v,
+                keep_h=black_h,
+                keep_v=black_v,
+                pixel_mm=pixel_mm,
+                origin=(rs.start, cs.start),
+                tolerance_mm=simplify_mm,
             )
+        )
         text = f"{prefix}.{k}"
         # Room for the number as the stroke font draws it: half its longer side, plus a pixel.
         need = 0.5 * (label_mm / pixel_mm) * max(1.0, text_width(text, 1.0)) + 1

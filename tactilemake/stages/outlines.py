@@ -116,29 +116,60 @@ def label_spot(
     return (r * step + (step - 1) / 2, c * step + (step - 1) / 2), radius
 
 
+def _smooth_open(line: np.ndarray, sigma_px: float) -> np.ndarray:
+    """Gaussian smoothing along an (n, 2) polyline of unit steps; ends stay put, loops stay closed.
+
+    Open lines are extended by their point reflection at each end, so the ends do not move
+    and the line's direction carries on through them (no hook at the ends).
+    """
+    from scipy.ndimage import gaussian_filter1d
+
+    if sigma_px <= 0 or len(line) < 4:
+        return line
+    if np.array_equal(line[0], line[-1]):
+        ring = np.column_stack([gaussian_filter1d(line[:-1, i], sigma_px, mode="wrap") for i in range(2)])
+        return np.vstack([ring, ring[:1]])
+    pad = min(len(line) - 1, int(4 * sigma_px) + 1)
+    ext = np.vstack([2 * line[0] - line[pad:0:-1], line, 2 * line[-1] - line[-2 : -pad - 2 : -1]])
+    out = np.column_stack([gaussian_filter1d(ext[:, i], sigma_px, mode="nearest") for i in range(2)])
+    out = out[pad : pad + len(line)]
+    out[0], out[-1] = line[0], line[-1]  # exact despite the kernel's truncation at the padding
+    return out
+
+
 def trace_slits(
-    inside: np.ndarray,
-    local: np.ndarray,
-    step: float,
+    cut_h: np.ndarray,
+    cut_v: np.ndarray,
     *,
     pixel_mm: float,
     origin: tuple[int, int] = (0, 0),
     tolerance_mm: float = 0.05,
     min_mm: float = 2.0,
+    keep_h: np.ndarray | None = None,
+    keep_v: np.ndarray | None = None,
+    smooth_px: float = SMOOTH_PX,
 ) -> list[np.ndarray]:
-    """Inner cuts of a piece: open paths along pixel edges where its local height jumps.
+    """Inner cuts of a piece: open paths along the pixel edges of its cut links.
 
-    A jump that does not split a piece (it ends inside the piece) is still cut, so the
-    sheet can step up there.
+    A cut that does not split a piece (it ends inside the piece) is still cut, so the sheet
+    can step up there, or come apart along a black border. Paths are smoothed along their
+    length like outlines (the pixel stair-steps go), then simplified.
 
     Parameters
     ----------
-    inside : (h, w) bool ndarray
-        The piece.
-    local : (h, w) float ndarray
-        Local height of the layer.
-    step : float
-        Height difference (layers) between neighbouring pixels that is cut.
+    cut_h, cut_v : (h, w - 1) and (h - 1, w) bool ndarrays
+        Links between horizontal and vertical neighbours of the piece that are cut.
+    pixel_mm : float
+        Pixel size.
+    origin : (row, col)
+        Image position of pixel (0, 0).
+    tolerance_mm : float
+        Largest distance of the simplified path from the smoothed one.
+    min_mm : float
+        Paths shorter than this are dropped (a corner where a bend meets two heights, not a
+        step) unless one of their links is in ``keep_h`` / ``keep_v`` (a black border).
+    smooth_px : float
+        Gaussian smoothing along the path, in pixels (0 keeps the pixel steps).
 
     Returns
     -------
@@ -147,33 +178,35 @@ def trace_slits(
     """
     import shapely
 
-    min_px = min_mm / pixel_mm
-    jh = inside[:, :-1] & inside[:, 1:] & (np.abs(local[:, :-1] - local[:, 1:]) >= step)
-    jv = inside[:-1, :] & inside[1:, :] & (np.abs(local[:-1, :] - local[1:, :]) >= step)
-    if not (jh.any() or jv.any()):
+    if not (cut_h.any() or cut_v.any()):
         return []
-    # Each jump is one unit segment of the pixel-corner grid: (row, col) corner points.
-    r, c = np.nonzero(jh)
+    min_px = min_mm / pixel_mm
+    # Each cut link is one unit segment of the pixel-corner grid: (row, col) corner points.
+    r, c = np.nonzero(cut_h)
     segs = [((a, b + 1), (a + 1, b + 1)) for a, b in zip(r.tolist(), c.tolist(), strict=True)]
-    r, c = np.nonzero(jv)
+    kept = [False] * len(segs) if keep_h is None else keep_h[r, c].tolist()
+    r, c = np.nonzero(cut_v)
     segs += [((a + 1, b), (a + 1, b + 1)) for a, b in zip(r.tolist(), c.tolist(), strict=True)]
+    kept += [False] * len(r) if keep_v is None else keep_v[r, c].tolist()
     at: dict[tuple[int, int], list[int]] = {}
     for i, (p, q) in enumerate(segs):
         at.setdefault(p, []).append(i)
         at.setdefault(q, []).append(i)
     used = [False] * len(segs)
 
-    def walk(start: tuple[int, int], i: int) -> list[tuple[int, int]]:
+    def walk(start: tuple[int, int], i: int) -> tuple[list[tuple[int, int]], bool]:
         path = [start]
         point = start
+        keep = False
         while True:
             used[i] = True
+            keep |= kept[i]
             p, q = segs[i]
             point = q if p == point else p
             path.append(point)
             nxt = [j for j in at[point] if not used[j]]
             if len(at[point]) != 2 or not nxt:  # stop at ends and junctions
-                return path
+                return path, keep
             i = nxt[0]
 
     lines = []
@@ -184,10 +217,10 @@ def trace_slits(
             if not used[i]:
                 lines.append(walk(p, i))
     out = []
-    for line in lines:
-        if len(line) - 1 < min_px:  # a corner where a bend meets two heights, not a step to cut
+    for line, keep in lines:
+        if len(line) - 1 < min_px and not keep:
             continue
-        pts = np.array(line, dtype=float)
+        pts = _smooth_open(np.array(line, dtype=float), smooth_px)
         xy = np.column_stack([(pts[:, 1] + origin[1]) * pixel_mm, (pts[:, 0] + origin[0]) * pixel_mm])
         if len(xy) > 2:
             xy = _simplify(xy, tolerance_mm, shapely.linestrings)

@@ -32,6 +32,24 @@ def _ids(ids: list[str], most: int = 8) -> str:
     return ", ".join(ids[:most]) + (f" and {len(ids) - most} more" if len(ids) > most else "")
 
 
+def _bend_ranges(areas: AreaMap, surface, bend_px) -> dict[str, tuple[float, float]]:
+    """Lowest and highest top-surface height (layers) over each bend area's pixels."""
+    import numpy as np
+    from scipy import ndimage
+
+    labels = areas.labels
+    ids = np.unique(labels[bend_px])
+    if not len(ids):
+        return {}
+    lows = ndimage.minimum(surface, labels, ids)
+    highs = ndimage.maximum(surface, labels, ids)
+    names = ["(border)", *areas.names]
+    return {
+        (names[k] if k < len(names) else str(k)): (round(float(lo), 3), round(float(hi), 3))
+        for k, lo, hi in zip(ids.tolist(), np.atleast_1d(lows), np.atleast_1d(highs), strict=True)
+    }
+
+
 def run(ctx: TaskContext, params: Params, areas: AreaMap, heights: Heights, relief: Relief) -> LayerSet:
     import numpy as np
 
@@ -59,12 +77,19 @@ def run(ctx: TaskContext, params: Params, areas: AreaMap, heights: Heights, reli
     bend_px = is_bend[labels]
     flat_err = float(err[~bend_px].max()) if (~bend_px).any() else 0.0
     bend_err = float(err[bend_px].max()) if bend_px.any() else 0.0
-    if flat_err > 0 or bend_err > 1 or assembly.max_overlap > STACK_EPS or assembly.max_gap >= 1:
+    stretch = result.stretch
+    if (
+        flat_err > 0
+        or bend_err > 1
+        or assembly.max_overlap > STACK_EPS
+        or assembly.max_gap >= 1
+        or stretch > 0
+    ):
         raise StageError(
             ctx.job.task,
             f"re-stacking the layers does not reproduce the relief (flat error "
             f"{flat_err}, bend error {bend_err:.3f}, overlap {assembly.max_overlap:.3f}, "
-            f"gap {assembly.max_gap:.3f} layers); this is a bug, please report it",
+            f"gap {assembly.max_gap:.3f}, stretch {stretch:.3f} layers); this is a bug, please report it",
         )
     names = ["(border)", *areas.names]
     pieces = tuple(dataclasses.replace(p, supports=assembly.supports.get(p.id, ())) for p in result.pieces)
@@ -94,6 +119,9 @@ def run(ctx: TaskContext, params: Params, areas: AreaMap, heights: Heights, reli
             "bend_max_error_layers": round(bend_err, 6),
             "max_gap_layers": round(assembly.max_gap, 4),
             "max_overlap_layers": round(assembly.max_overlap, 6),
+            "max_stretch_layers": round(stretch, 6),
         },
+        bend_ranges=_bend_ranges(areas, surface, bend_px),
+        top_layers=round(float(result.top.max()), 6),
         unnamed=tuple(UnnamedArea(a.name, a.at_mm, a.area_mm2) for a in areas.table if a.at_mm is not None),
     )

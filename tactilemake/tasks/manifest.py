@@ -25,6 +25,26 @@ class Params(StageParams):
 
 values = identity_values
 
+#: What each figure of the layers' self-check measures, written beside them.
+VERIFY_NOTES = {
+    "flat_max_error_layers": (
+        "largest difference between the re-stacked layers and the solved height on flat areas (must be 0)"
+    ),
+    "bend_max_error_layers": (
+        "largest difference between the top of the re-stacked bent sheets and the interpolated "
+        "bend surface (at most 1)"
+    ),
+    "max_gap_layers": (
+        "thickest air gap under a bent sheet, between it and the pieces it rests on "
+        "(under 1 layer: the wedge under a ramp)"
+    ),
+    "max_overlap_layers": "deepest a bent sheet would have to pass into a piece under it (0 up to rounding)",
+    "max_stretch_layers": (
+        "largest height difference across a black border that a piece keeps joined, which the "
+        "sheet would have to stretch to take (must be 0)"
+    ),
+}
+
 
 def run(ctx: TaskContext, params: Params, layers: LayerSet, heights: Heights, nesting: Nesting) -> None:
     where = nesting.where()
@@ -45,7 +65,6 @@ def run(ctx: TaskContext, params: Params, layers: LayerSet, heights: Heights, ne
             }
         )
     v = ctx.values
-    levels = {q.layer for q in layers.pieces}
     saved = layers.to_json()
     manifest = {
         "spec": ctx.job.spec,
@@ -57,7 +76,8 @@ def run(ctx: TaskContext, params: Params, layers: LayerSet, heights: Heights, ne
         "inputs_sha256": ctx.key,
         "size_mm": [layers.width_mm, layers.height_mm],
         "layer_mm": params.layer_mm,
-        "total_height_mm": round(len(levels) * params.layer_mm, 3),
+        # The re-stacked top surface: supports and raised bent sheets included.
+        "total_height_mm": round(layers.top_layers * params.layer_mm, 3),
         "pieces": len(layers.pieces),
         "sheet_mm": list(nesting.sheet_mm),
         "sheets": len(nesting.sheets),
@@ -67,10 +87,12 @@ def run(ctx: TaskContext, params: Params, layers: LayerSet, heights: Heights, ne
         "sheet_utilisation": [round(sh.utilisation, 4) for sh in nesting.sheets],
         "oversized_pieces": list(nesting.oversized),
         "piece_sheets": {pid: {"sheet": sheet, "rotation_deg": rot} for pid, (sheet, rot) in where.items()},
-        "heights": heights.heights,
+        # Flat areas: their layer. Bend areas: the lowest and highest height their surface reaches.
+        "heights": {k: list(layers.bend_ranges.get(k, ())) or h for k, h in heights.heights.items()},
         "bend_groups": saved["bend_groups"],
         "unnamed_areas": saved["unnamed"],
         "verify": layers.verify,
+        "verify_notes": VERIFY_NOTES,
         "gluing_order": list(layers.order),
         "layers": layers_out,
     }

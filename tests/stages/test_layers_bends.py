@@ -288,15 +288,36 @@ def step_that_ends_inside() -> np.ndarray:
     return local
 
 
+def jumps(local: np.ndarray, step: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
+    return np.abs(np.diff(local, axis=1)) >= step, np.abs(np.diff(local, axis=0)) >= step
+
+
 def test_trace_slits_cuts_a_step_that_ends_inside_the_piece():
     from tactilemake.stages.outlines import trace_slits
 
-    inside = np.ones((6, 8), dtype=bool)
-    (slit,) = trace_slits(inside, step_that_ends_inside(), 0.5, pixel_mm=1.0, origin=(10, 20))
+    (slit,) = trace_slits(*jumps(step_that_ends_inside()), pixel_mm=1.0, origin=(10, 20))
     np.testing.assert_allclose(slit, [[24.0, 10.0], [24.0, 13.0]])  # x = col 4, y = rows 0-3
-    # Shorter than min_mm (2 mm), it is a corner, not a step to cut.
-    assert trace_slits(inside, step_that_ends_inside(), 0.5, pixel_mm=0.5) == []
-    assert trace_slits(inside, np.zeros((6, 8)), 0.5, pixel_mm=1.0) == []
+    # Shorter than min_mm (2 mm), it is a corner, not a step to cut ...
+    assert trace_slits(*jumps(step_that_ends_inside()), pixel_mm=0.5) == []
+    # ... unless it runs along a black border.
+    cut_h, cut_v = jumps(step_that_ends_inside())
+    (slit,) = trace_slits(cut_h, cut_v, keep_h=cut_h, keep_v=cut_v, pixel_mm=0.5)
+    np.testing.assert_allclose(slit, [[2.0, 0.0], [2.0, 1.5]])
+    assert trace_slits(*jumps(np.zeros((6, 8))), pixel_mm=1.0) == []
+
+
+def test_a_staircase_slit_is_smoothed_like_an_outline():
+    """A step along a 1:3 diagonal, drawn in pixel stair-steps: the slit follows the line
+    within the tolerance in a handful of points, not 2 segments per pixel row."""
+    from tactilemake.stages.outlines import trace_slits
+
+    rows, cols = np.mgrid[0:60, 0:20]
+    local = (cols * 3 >= rows).astype(np.float32)  # the step runs from (0, 0) to (60, 20)
+    (slit,) = trace_slits(*jumps(local), pixel_mm=0.2, tolerance_mm=0.05)
+    assert len(slit) <= 4
+    # Every point within 0.15 mm (0.75 px) of the line x = y / 3 (in mm), ends included.
+    x, y = slit[:, 0], slit[:, 1]
+    assert np.abs(x - y / 3).max() * 3 / np.sqrt(10) < 0.15
 
 
 def test_a_sliver_split_off_by_a_jump_stays_with_its_piece():
