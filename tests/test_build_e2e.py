@@ -46,11 +46,15 @@ def test_build_writes_the_layered_depth_diagram(cli, project):
     lines = result.out.splitlines()
     done = [line.split(" (")[0] for line in lines[:-1] if line.startswith("built  ")]
     assert done == [f"built  {name}" for name in TASKS]
-    # The top pieces of 'right' (layer 1) and 'box' (layer 2) stay exposed: no number on them; the
-    # part of 1.2 that box covers is too small for the number's real width in the stroke font.
+    # The top pieces of 'right' (layer 1) and 'box' (layer 2) stay exposed: 1.1 carries its number
+    # underneath; 1.2 and 2.1 are too narrow for the number's real width in the stroke font with
+    # half a millimetre to spare on either face.
     assert [line for line in lines if not line.startswith("built")] == [
-        "note: specs/t.yaml: 3 of 4 pieces get no engraved number, because no layer above would hide "
-        "it from the visitor's fingers: 1.1, 1.2, 2.1; the assembly guide shows where each goes"
+        "note: specs/t.yaml: 1 of 4 pieces carry their number on the face that is glued down, because "
+        "nothing above would hide it on top: 1.1; they are cut mirrored, turn them over before gluing "
+        "(the guide says so)",
+        "warning: specs/t.yaml: 2 pieces too small for an engraved number on either face: 1.2, 2.1; "
+        "the sheet files and the guide's sheet maps name them by position",
     ]
     assert lines[-1] == f"built {len(TASKS)}, up to date 0, failed 0"
     out = project.output

@@ -160,3 +160,27 @@ def test_second_build_is_built_0(built, cli):
     result = cli("-C", str(built), "build", "specs/madonna.yaml")
     assert result.code == 0
     assert result.out.splitlines()[-1] == "built 0, up to date 10, failed 0"
+
+
+def test_every_piece_carries_its_number_clear_of_every_cut(built):
+    """Issue 13: every piece identifiable, on top where hidden or on its glued face, and no
+    engraved stroke within 0.5 mm of an outline, a hole or a slit."""
+    import shapely
+    from shapely.geometry import LineString, MultiLineString
+
+    from tactilemake.core.artifacts import LayerSet
+    from tactilemake.core.strokefont import label_strokes
+
+    layers = LayerSet.load(cache(built, "layers"))
+    unlabelled = [p.id for p in layers.pieces if p.label is None]
+    assert unlabelled == []
+    for piece in layers.pieces:
+        rings = [np.vstack([r, r[:1]]) for r in (piece.outer, *piece.holes)]
+        cuts = MultiLineString([*rings, *piece.slits])
+        inside = shapely.Polygon(piece.outer, piece.holes)
+        for stroke in label_strokes(piece.label):
+            line = LineString(stroke) if len(stroke) > 1 else shapely.Point(stroke[0])
+            assert inside.contains(line), piece.id
+            assert line.distance(cuts) >= 0.5, (piece.id, line.distance(cuts))
+    on_top = [p.id for p in layers.pieces if not p.label.underside]
+    assert len(on_top) >= 16  # the 16 numbered under the next layer before, still on top

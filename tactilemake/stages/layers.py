@@ -44,6 +44,17 @@ class SheetGroup:
 
 
 @dataclass(frozen=True)
+class Trim:
+    """A fragile feature cut off a piece: where, from which areas, how much (mm2)."""
+
+    piece: str  # id of the piece it was cut from; "" when the whole piece was too narrow
+    layer: int
+    role: str
+    areas: tuple[str, ...]
+    area_mm2: float
+
+
+@dataclass(frozen=True)
 class Layers:
     pieces: tuple[Piece, ...]  # by layer, main before support, then number
     groups: tuple[SheetGroup, ...]
@@ -54,6 +65,9 @@ class Layers:
     #: Largest height difference (layers) across a black border that a piece keeps joined:
     #: the sheet would have to stretch there (see :func:`_stretch`); 0 when every one is cut.
     stretch: float = 0.0
+    #: Fragile features removed (see :mod:`tactilemake.stages.features`), and their pixels.
+    trims: tuple[Trim, ...] = ()
+    trimmed: np.ndarray | None = None  # (H, W) bool
 
 
 def _pairs(labels: np.ndarray, cut: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -329,6 +343,7 @@ def extract_layers(
     pixel_mm: float,
     simplify_mm: float = 0.05,
     label_mm: float = 4.0,
+    min_feature_mm: float = 0.0,
     names=(),
 ) -> Layers:
     """Main and support layers of a layered depth diagram, as pieces to cut.
@@ -351,6 +366,9 @@ def extract_layers(
         Tolerance of the cut paths.
     label_mm : float, optional
         Height of engraved piece numbers, smaller in narrow pieces.
+    min_feature_mm : float, optional
+        Parts of a piece narrower than this are cut off (0: none); on a main layer, nothing
+        above rests on them either. See :attr:`Layers.trims`.
 
     Returns
     -------
@@ -379,24 +397,40 @@ def extract_layers(
     top = np.full(relief.shape, -np.inf, dtype=np.float32)
     step = 4 if labels.size > 1_000_000 else 1
     min_part = int(MIN_PART_MM2 / pixel_mm**2)
+    radius_px = 0.5 * min_feature_mm / pixel_mm
     pieces: list[Piece] = []
     stacks = []
     stretch = 0.0
+    trims: list[Trim] = []
+    trimmed = np.zeros(labels.shape, dtype=bool)
+    dropped = np.zeros(labels.shape, dtype=bool)  # trimmed from a main part: nothing above rests there
     parts = maps(0)
     for level in range(count):
         above = maps(level + 1) if level + 1 < count else None
         above_main = above[0][1] if above else np.zeros(labels.shape, dtype=bool)
+        newly = np.zeros(labels.shape, dtype=bool)
         for role, present, local, zone in parts:
             # Numbers go where the next sheet covers them: a support under its own layer's sheet.
             covered = parts[0][1] if role == "support" else above_main
+            present = present & ~dropped
             if not present.any():
                 continue
+            near_bend = apart if apart is not None and (present & bend_px).any() else None
+            plab, _ = _pieces_of(present, local, min_part, zone, near_bend)
+            if radius_px >= 1:
+                removed = _fragile(plab, local, near_bend, radius_px)
+                if removed.any():
+                    present &= ~removed
+                    old = plab
+                    plab, _ = _pieces_of(present, local, min_part, zone, near_bend)
+                    trims += _trims(old, plab, removed, labels, level, role, pixel_mm, names)
+                    trimmed |= removed
+                    if role == "main":
+                        newly |= removed
             if local is None:
                 np.maximum(top, level + 1, out=top, where=present)
             else:
                 np.maximum(top, level + local + 1, out=top, where=present)
-            near_bend = apart if apart is not None and (present & bend_px).any() else None
-            plab, _ = _pieces_of(present, local, min_part, zone, near_bend)
             coarse_local = (
                 local[::step, ::step]
                 if local is not None
@@ -408,8 +442,18 @@ def extract_layers(
             pieces += _cut(
                 plab, local, near_bend, labels, covered, level, role, pixel_mm, simplify_mm, label_mm, names
             )
+        dropped |= newly
         parts = above or []
-    return Layers(tuple(pieces), tuple(groups), thickness.astype(np.int32), top, tuple(stacks), stretch)
+    return Layers(
+        tuple(pieces),
+        tuple(groups),
+        thickness.astype(np.int32),
+        top,
+        tuple(stacks),
+        stretch,
+        tuple(trims),
+        trimmed,
+    )
 
 
 def _black_cuts(labels: np.ndarray, cut: np.ndarray, bend_px: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -468,6 +512,36 @@ def _inner_cuts(inside, local, apart, rs, cs):
     return cut_h, cut_v, black_h, black_v
 
 
+#: Engraving stays this far inside its piece's cuts (mm), strokes included.
+LABEL_CLEARANCE_MM = 0.5
+#: Half the width of an engraved stroke, allowed for around the text (mm).
+STROKE_HALF_MM = 0.1
+
+
+def _place_label(text, free, covered, origin, pixel_mm, simplify_mm, label_mm) -> Label | None:
+    """Where and how big a piece's number goes, or None when there is no room for it anywhere.
+
+    On top where the layer above will hide it; otherwise on the face that is glued down
+    (``underside``). The disc that holds the text, its strokes and ``LABEL_CLEARANCE_MM`` lies
+    inside the piece, clear of its inner cuts, after the outline's smoothing and simplifying.
+    """
+    # Half the text's diagonal per mm of cap height: the text fits in a disc of that radius.
+    half_diag = 0.5 * float(np.hypot(text_width(text, 1.0), 1.0))
+    slack = LABEL_CLEARANCE_MM + STROKE_HALF_MM + simplify_mm + pixel_mm  # the pixel edge and rounding
+    need = (half_diag * label_mm + slack) / pixel_mm
+    for region, underside in ((free & covered, False), (free, True)):
+        spot, radius = label_spot(free, region, need)
+        if spot is None:
+            continue
+        size = min(label_mm, (radius * pixel_mm - slack) / half_diag)
+        if size >= MIN_LABEL_FRACTION * label_mm:
+            x = (spot[1] + origin[1] + 0.5) * pixel_mm
+            y = (spot[0] + origin[0] + 0.5) * pixel_mm
+            size = size if size == label_mm else float(np.floor(size * 100) / 100)
+            return Label(text, x, y, size, underside)
+    return None
+
+
 #: Height differences (layers) across a joined black border below this need no stretching.
 STRETCH_EPS = 0.1
 
@@ -505,6 +579,47 @@ def _stretch(plab: np.ndarray, local: np.ndarray | None, apart, cut: np.ndarray 
     return worst
 
 
+def _fragile(plab: np.ndarray, local, apart, radius_px: float) -> np.ndarray:
+    """(H, W) bool: the pixels of every piece that lie in a feature narrower than 2 radius_px."""
+    from scipy import ndimage
+
+    from tactilemake.stages.features import fragile_parts
+
+    removed = np.zeros(plab.shape, dtype=bool)
+    for k, sl in enumerate(ndimage.find_objects(plab), start=1):
+        if sl is None:
+            continue
+        rs = slice(max(sl[0].start - 1, 0), sl[0].stop + 1)
+        cs = slice(max(sl[1].start - 1, 0), sl[1].stop + 1)
+        inside = plab[rs, cs] == k
+        cut_h, cut_v, _, _ = _inner_cuts(inside, local, apart, rs, cs)
+        removed[rs, cs] |= fragile_parts(inside, radius_px, cut_h, cut_v)
+    return removed
+
+
+def _trims(old, new, removed, labels, level, role, pixel_mm, names) -> list[Trim]:
+    """What was cut off each piece of ``old``, named by the piece of ``new`` it was cut from."""
+    from scipy import ndimage
+
+    prefix = f"{level}" if role == "main" else f"{level}s"
+    out = []
+    for k, sl in enumerate(ndimage.find_objects(old), start=1):
+        if sl is None:
+            continue
+        inside = old[sl] == k
+        cut_off = inside & removed[sl]
+        if not cut_off.any():
+            continue
+        rest = np.bincount(new[sl][inside & ~cut_off], minlength=1)
+        rest[0] = 0
+        piece = f"{prefix}.{int(np.argmax(rest))}" if rest.any() else ""
+        area_names = tuple(
+            names[int(a) - 1] if 0 < a <= len(names) else str(int(a)) for a in np.unique(labels[sl][cut_off])
+        )
+        out.append(Trim(piece, level, role, area_names, round(float(cut_off.sum()) * pixel_mm**2, 3)))
+    return out
+
+
 def _cut(
     plab, local, apart, labels, covered, level, role, pixel_mm, simplify_mm, label_mm, names
 ) -> list[Piece]:
@@ -538,20 +653,22 @@ def _cut(
             )
         )
         text = f"{prefix}.{k}"
-        # Room for the number as the stroke font draws it: half its longer side, plus a pixel.
-        need = 0.5 * (label_mm / pixel_mm) * max(1.0, text_width(text, 1.0)) + 1
-        spot, radius = label_spot(inside, covered[rs, cs], need)
-        size = label_mm * min(1.0, radius / need) if spot is not None else 0.0
-        if size < MIN_LABEL_FRACTION * label_mm:
-            spot, size = None, 0.0
+        # Never on a cut: pixels beside an inner cut count as outside the piece for the number.
+        free = inside.copy()
+        for links, axis in ((cut_h, 1), (cut_v, 0)):
+            if links.any():
+                pad = [(0, 0), (0, 0)]
+                pad[axis] = (0, 1)
+                free &= ~np.pad(links, pad)
+                pad[axis] = (1, 0)
+                free &= ~np.pad(links, pad)
+        label = _place_label(
+            text, free, covered[rs, cs], (rs.start, cs.start), pixel_mm, simplify_mm, label_mm
+        )
         area_names = tuple(
             names[int(a) - 1] if 0 < a <= len(names) else str(int(a))
             for a in np.unique(labels[rs, cs][inside])
         )
-        label = None
-        if spot is not None:
-            xy = ((spot[1] + cs.start + 0.5) * pixel_mm, (spot[0] + rs.start + 0.5) * pixel_mm)
-            label = Label(text, xy[0], xy[1], size)
         out.append(
             Piece(
                 id=text,

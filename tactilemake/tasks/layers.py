@@ -99,12 +99,18 @@ def run(ctx: TaskContext, params: Params, areas: AreaMap, heights: Heights, reli
             f"{len(small)} piece{'s' * (len(small) > 1)} smaller than "
             f"{SMALL_PIECE_MM2:g} mm2, hard to handle: {_ids(small)}; merge or enlarge their areas"
         )
+    under = [p.id for p in pieces if p.label is not None and p.label.underside]
+    if under:
+        ctx.note(
+            f"{len(under)} of {len(pieces)} pieces carry their number on the face that is glued down, "
+            f"because nothing above would hide it on top: {_ids(under)}; they are cut mirrored, "
+            "turn them over before gluing (the guide says so)"
+        )
     bare = [p.id for p in pieces if p.label is None]
     if bare:
-        ctx.note(
-            f"{len(bare)} of {len(pieces)} pieces get no engraved number, because no "
-            f"layer above would hide it from the visitor's fingers: {_ids(bare)}; the assembly "
-            "guide shows where each goes"
+        ctx.warn(
+            f"{len(bare)} piece{'s' * (len(bare) > 1)} too small for an engraved number on either "
+            f"face: {_ids(bare)}; the sheet files and the guide's sheet maps name them by position"
         )
     return LayerSet(
         width_mm=areas.width_mm,

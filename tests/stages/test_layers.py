@@ -10,6 +10,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from tactilemake.core.artifacts import Label
+from tactilemake.core.strokefont import text_width
 from tactilemake.stages.layers import extract_layers
 
 P = 0.5  # pixel_mm in these tests
@@ -180,19 +182,35 @@ def test_number_goes_under_the_next_layer_and_never_on_an_exposed_surface():
     x, y = layer0[0].label_xy
     assert 0 < x < 20 and 0 < y < 20, "label should lie under the raised block"
     assert layer0[0].label.height_mm == 4.0
-    assert layer0[0].label.text == "0.1"
-    # Nothing covers the top piece: a number there would be felt, so it gets none.
-    assert layer1[0].label is None
+    assert (layer0[0].label.text, layer0[0].label.underside) == ("0.1", False)
+    # Nothing covers the top piece: a number on top would be felt, so it goes on the face that
+    # is glued down, at the middle of the block, full size.
+    assert layer1[0].label == Label("1.1", 9.5, 9.5, 4.0, underside=True)
 
 
 def test_no_number_where_the_covered_part_is_too_small_for_it():
     labels = np.ones((40, 40), dtype=np.int32)
     labels[10:12, 10:12] = 2
     layer0, layer1 = layers_of(labels, [0, 0, 1], pixel_mm=1.0, label_mm=4.0)
-    # The base sheet is covered only by a 2 x 2 speck: no room for a number that stays hidden.
-    assert layer0[0].label is None
+    # The base sheet is covered only by a 2 x 2 speck: no room for a number there, so it goes
+    # underneath; the speck has no room for one on either face.
+    assert layer0[0].label.underside and layer0[0].label.height_mm == 4.0
     (speck,) = layer1
     assert speck.label is None
+
+
+def test_a_number_shrinks_to_stay_half_a_millimetre_inside_its_piece():
+    from tactilemake.stages.layers import LABEL_CLEARANCE_MM, STROKE_HALF_MM
+
+    labels = np.ones((10, 60), dtype=np.int32)  # a 10 x 60 mm strip: too low for 4 mm text
+    (layer0,) = layers_of(labels, [0, 0], pixel_mm=1.0, label_mm=4.0)
+    label = layer0[0].label
+    assert label.underside and label.text == "0.1"
+    half_diag = 0.5 * np.hypot(text_width("0.1", label.height_mm), label.height_mm)
+    # The disc around the text, strokes and clearance included, stays clear of the outline
+    # (y = 0.5 .. 9.5 mm as traced from pixel centres, within simplify_mm).
+    assert half_diag + LABEL_CLEARANCE_MM + STROKE_HALF_MM <= min(label.y_mm - 0.5, 9.5 - label.y_mm) - 0.05
+    assert 1.6 <= label.height_mm < 4.0
 
 
 def test_heights_need_one_value_per_label():
