@@ -206,9 +206,12 @@ def test_editing_the_title_rewrites_only_files_that_show_it(cli, built):
     assert built.manifest()["title"] == "Madonna"
 
 
-def test_editing_layer_mm_rewrites_only_the_manifest(cli, built):
+def test_editing_layer_mm_reruns_layers_and_the_manifest(cli, built):
+    # The sheet thickness sets the default smallest feature (the larger of 1.5 mm and it), so
+    # the layers stage reads it too.
     built.edit("kind: layered-depth-diagram", "kind: layered-depth-diagram\n    layer_mm: 1.5")
-    assert ran(cli, built) == ["t:manifest"]
+    done = ran(cli, built)
+    assert done[0] == "t:layers" and done[-1] == "t:manifest"
     assert built.manifest()["total_height_mm"] == 4.5
 
 
@@ -247,7 +250,9 @@ def test_two_outputs_share_the_upstream_stages(cli, project):
         "  - kind: layered-depth-diagram\n    name: thin\n"
         "  - kind: layered-depth-diagram\n    name: thick\n    layer_mm: 2\n",
     )
-    assert statuses(cli, project) == dict.fromkeys([*TASKS, *(f"{w}@thick" for w in WRITERS)], "run")
+    # Layers (and what reads them) run twice: the thicker sheet sets a wider smallest feature.
+    twice = ["t:layers@thick", "t:nest@thick", *(f"{w}@thick" for w in WRITERS)]
+    assert statuses(cli, project) == dict.fromkeys([*TASKS, *twice], "run")
     thin, thick = project.manifest("thin"), project.manifest("thick")
     assert (thin["layer_mm"], thin["total_height_mm"]) == (1.0, 3.0)
     assert (thick["layer_mm"], thick["total_height_mm"]) == (2.0, 6.0)
@@ -258,7 +263,7 @@ def test_two_outputs_share_the_upstream_stages(cli, project):
         root = project.root / "out" / "t"
         assert cut_paths(root / "thin" / name) == cut_paths(root / "thick" / name)
     assert not (project.root / "out" / "t" / LDD).exists()
-    assert statuses(cli, project) == dict.fromkeys([*TASKS, *(f"{w}@thick" for w in WRITERS)], "up-to-date")
+    assert statuses(cli, project) == dict.fromkeys([*TASKS, *twice], "up-to-date")
 
 
 # -- interrupted build -------------------------------------------------------------------------------

@@ -184,3 +184,29 @@ def test_every_piece_carries_its_number_clear_of_every_cut(built):
             assert line.distance(cuts) >= 0.5, (piece.id, line.distance(cuts))
     on_top = [p.id for p in layers.pieces if not p.label.underside]
     assert len(on_top) >= 16  # the 16 numbered under the next layer before, still on top
+
+
+def test_no_piece_keeps_a_feature_narrower_than_the_sheet_can_hold(built):
+    """Issue 13: at the default min_feature_mm (1.5 mm for 1 mm sheets), what an opening by a
+    1.5 mm disc leaves on the edge of any piece is at most a corner's tip. Before, hooks of
+    0.66 mm2 (5.2, 6.2) and slivers of 0.69 mm2 beside the slit in 4.1 were left. Wedges between
+    two inner cuts are left alone (cutting them out would leave specks of holes)."""
+    import shapely
+    from shapely.geometry import MultiLineString
+
+    from tactilemake.core.artifacts import LayerSet
+
+    layers = LayerSet.load(cache(built, "layers"))
+    worst = 0.0
+    for piece in layers.pieces:
+        poly = shapely.Polygon(piece.outer, piece.holes)
+        if piece.slits:
+            poly = poly.difference(MultiLineString(list(piece.slits)).buffer(0.01))
+        rest = poly.difference(poly.buffer(-0.75, quad_segs=16).buffer(0.75, quad_segs=16).buffer(1e-6))
+        edge = shapely.Polygon(piece.outer, piece.holes).boundary.buffer(0.05)
+        parts = [g for g in getattr(rest, "geoms", [rest]) if g.intersects(edge)]
+        worst = max([worst, *(g.area for g in parts)])
+    assert worst < 0.3
+    trimmed = manifest(built)["fragile_features"]
+    assert {"5.2", "6.2", "4.1"} <= {t["piece"] for t in trimmed}
+    assert all(0 < t["area_mm2"] < 10 for t in trimmed)

@@ -91,7 +91,11 @@ def test_every_wall_of_the_spiral_is_cut(built):
     )
     crossings = wall_crossings(spiral(), 0.25)
     assert len(crossings) > 1400  # every row and column through every wall
-    uncut = [seg for seg in crossings if not LineString(seg).intersects(cuts)]
+    # Cut: the crossing leaves the sheet, through a slit or where a fragile corner was cut off.
+    sheet_cut = shapely.Polygon(sheet.outer, sheet.holes).difference(
+        MultiLineString(list(sheet.slits)).buffer(0.01)
+    )
+    uncut = [seg for seg in crossings if sheet_cut.contains(LineString(seg))]
     assert uncut == []
     # Nothing but the walls is cut: no cut comes nearer the corridor than a wall's edge, away
     # from its two open ends (the mouth, rows 178 on, and where it meets 'top').

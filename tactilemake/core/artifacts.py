@@ -259,6 +259,17 @@ class UnnamedArea:
     area_mm2: float
 
 
+@dataclass(frozen=True)
+class FragileFeature:
+    """A part of a piece narrower than the smallest feature, cut off it (see stages/features.py)."""
+
+    piece: str  # the piece it was cut from; "" when the whole piece was too narrow
+    layer: int
+    role: str
+    areas: tuple[str, ...]
+    area_mm2: float
+
+
 @dataclass(frozen=True, eq=False)
 class LayerSet(Artifact):
     """Every piece of every layer, the gluing order and the re-stacking check."""
@@ -277,6 +288,7 @@ class LayerSet(Artifact):
     bend_ranges: dict[str, tuple[float, float]] = field(default_factory=dict)
     #: Height of the re-stacked top surface above the bottom of layer 0, in layers.
     top_layers: float = 0.0
+    trims: tuple[FragileFeature, ...] = ()
 
     def sheets(self) -> list[tuple[int, str]]:
         """(layer, role) of every layer sheet, in order."""
@@ -300,6 +312,16 @@ class LayerSet(Artifact):
             ],
             "bend_ranges": {k: list(v) for k, v in self.bend_ranges.items()},
             "top_layers": self.top_layers,
+            "fragile_features": [
+                {
+                    "piece": t.piece,
+                    "layer": t.layer,
+                    "role": t.role,
+                    "areas": list(t.areas),
+                    "area_mm2": t.area_mm2,
+                }
+                for t in self.trims
+            ],
             "pieces": [_piece_json(p) for p in self.pieces],
         }
 
@@ -318,6 +340,10 @@ class LayerSet(Artifact):
             unnamed=tuple(UnnamedArea(u["name"], tuple(u["at_mm"]), u["area_mm2"]) for u in data["unnamed"]),
             bend_ranges={k: (v[0], v[1]) for k, v in data["bend_ranges"].items()},
             top_layers=data["top_layers"],
+            trims=tuple(
+                FragileFeature(t["piece"], t["layer"], t["role"], tuple(t["areas"]), t["area_mm2"])
+                for t in data["fragile_features"]
+            ),
         )
 
 

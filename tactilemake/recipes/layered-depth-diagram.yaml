@@ -8,6 +8,7 @@ source: edges
 aliases:
   cut_stroke_mm: [sheets.cut_stroke_mm, layer-svgs.cut_stroke_mm]
   engrave_stroke_mm: [sheets.engrave_stroke_mm, layer-svgs.engrave_stroke_mm]
+  layer_mm: [layers.layer_mm, manifest.layer_mm]
 stages:
   - stage: areas
     params:
@@ -18,6 +19,9 @@ stages:
     params:
       simplify_mm: 0.05        # cut paths stay within this of the smoothed outline
       label_mm: 4.0            # height of engraved piece numbers (smaller in narrow pieces)
+      layer_mm: 1.0            # sheet thickness = height of one layer
+      # min_feature_mm: parts of pieces narrower than this are cut off (default: the larger
+      # of 1.5 mm and layer_mm)
   - stage: nest
     params:
       sheet_width_mm: 600      # the laser's sheet of material

@@ -8,17 +8,29 @@ corner, which the opening trims by a few pixels. Inner cuts (slits) count as edg
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
-#: Residue pieces up to this fraction of r^2 pixels are corner tips (a right angle leaves
-#: (1 - pi / 4) r^2 = 0.21 r^2), not features.
-CORNER_TIP = 0.3
+#: Residue pieces up to this many times what the opening trims off a right angle are corner
+#: tips, not features (in the continuum a right angle loses (1 - pi / 4) r^2 = 0.21 r^2).
+CORNER_TIP = 1.5
 
 
 def _chords(radius_px: float) -> list[tuple[int, int]]:
     """(row offset, half width) of the pixel rows of a disc of ``radius_px``."""
     reach = int(np.floor(radius_px))
     return [(dr, int(np.floor(np.sqrt(radius_px**2 - dr * dr)))) for dr in range(-reach, reach + 1)]
+
+
+@functools.lru_cache(maxsize=64)
+def corner_tip_px(radius_px: float) -> float:
+    """Largest residue (pixels) counted as a corner's tip: CORNER_TIP times a right angle's."""
+    side = int(4 * radius_px) + 4
+    square = np.zeros((side + 4, side + 4), dtype=bool)
+    square[2:-2, 2:-2] = True
+    right_angle = (square & ~open_disc(square, radius_px)).sum() / 4
+    return CORNER_TIP * max(float(right_angle), 0.21 * radius_px**2)
 
 
 def _shift_rows(a: np.ndarray, dr: int) -> np.ndarray:
@@ -97,8 +109,15 @@ def fragile_parts(
         residue &= ~(side & near)
     if not residue.any():
         return residue
-    parts, n = ndimage.label(residue, structure=np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], dtype=bool))
+    # 8-connected: a thin spike running diagonally is one feature, not a row of corner tips.
+    parts, n = ndimage.label(residue, structure=np.ones((3, 3), dtype=bool))
     sizes = np.bincount(parts.ravel(), minlength=n + 1)
-    big = sizes > CORNER_TIP * radius_px**2
+    big = sizes > corner_tip_px(radius_px)
+    # Only features on the piece's edge: one between inner cuts alone would leave a speck of a
+    # hole whose smoothed outline no longer meets the cuts.
+    edge = mask & ~ndimage.binary_erosion(mask, structure=np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], bool))
+    touching = np.zeros(n + 1, dtype=bool)
+    touching[np.unique(parts[edge])] = True
+    big &= touching
     big[0] = False
     return big[parts]

@@ -398,6 +398,14 @@ def extract_layers(
     step = 4 if labels.size > 1_000_000 else 1
     min_part = int(MIN_PART_MM2 / pixel_mm**2)
     radius_px = 0.5 * min_feature_mm / pixel_mm
+    if radius_px >= 1 and groups:
+        # Inside a bend group the pieces above the base layer under the raised sheet hold it
+        # up: only the sheets themselves and areas outside the groups are trimmed.
+        base_of = np.full(len(thickness), -1, dtype=np.int16)
+        for g in groups:
+            base_of[list(g.labels)] = g.base
+        base_px = base_of[labels]
+        top_px = base_px + thickness.astype(np.int16)[labels]
     pieces: list[Piece] = []
     stacks = []
     stretch = 0.0
@@ -417,16 +425,19 @@ def extract_layers(
                 continue
             near_bend = apart if apart is not None and (present & bend_px).any() else None
             plab, _ = _pieces_of(present, local, min_part, zone, near_bend)
-            if radius_px >= 1:
+            # Supports stay whole: they lie glued under a sheet, which would hang in the air
+            # where one was cut away.
+            if radius_px >= 1 and role == "main":
                 removed = _fragile(plab, local, near_bend, radius_px)
+                if groups:
+                    removed &= (base_px < 0) | ((base_px <= level) & (level <= top_px))
                 if removed.any():
                     present &= ~removed
                     old = plab
                     plab, _ = _pieces_of(present, local, min_part, zone, near_bend)
                     trims += _trims(old, plab, removed, labels, level, role, pixel_mm, names)
                     trimmed |= removed
-                    if role == "main":
-                        newly |= removed
+                    newly |= removed
             if local is None:
                 np.maximum(top, level + 1, out=top, where=present)
             else:
@@ -647,6 +658,7 @@ def _cut(
                 cut_v,
                 keep_h=black_h,
                 keep_v=black_v,
+                inside=inside,
                 pixel_mm=pixel_mm,
                 origin=(rs.start, cs.start),
                 tolerance_mm=simplify_mm,

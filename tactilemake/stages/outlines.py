@@ -145,8 +145,10 @@ def trace_slits(
     origin: tuple[int, int] = (0, 0),
     tolerance_mm: float = 0.05,
     min_mm: float = 2.0,
+    min_black_mm: float = 1.0,
     keep_h: np.ndarray | None = None,
     keep_v: np.ndarray | None = None,
+    inside: np.ndarray | None = None,
     smooth_px: float = SMOOTH_PX,
 ) -> list[np.ndarray]:
     """Inner cuts of a piece: open paths along the pixel edges of its cut links.
@@ -168,6 +170,12 @@ def trace_slits(
     min_mm : float
         Paths shorter than this are dropped (a corner where a bend meets two heights, not a
         step) unless one of their links is in ``keep_h`` / ``keep_v`` (a black border).
+    min_black_mm : float
+        Paths along a black border shorter than this with an end that meets nothing (no
+        other path, not the piece's edge, see ``inside``) are dropped: a stray spur where a
+        border's middle is ambiguous, not a border.
+    inside : (h, w) bool ndarray, optional
+        The piece, to tell ends on its edge; without it every unshared end counts as free.
     smooth_px : float
         Gaussian smoothing along the path, in pixels (0 keeps the pixel steps).
 
@@ -216,10 +224,23 @@ def trace_slits(
         for i in at[p]:
             if not used[i]:
                 lines.append(walk(p, i))
+
+    def free(point: tuple[int, int]) -> bool:
+        """An end of a path that meets no other path and not the piece's edge."""
+        if len(at[point]) != 1:
+            return False
+        if inside is None:
+            return True
+        r, c = point
+        around = inside[max(r - 1, 0) : r + 1, max(c - 1, 0) : c + 1]
+        return around.size == 4 and bool(around.all())
+
     out = []
     for line, keep in lines:
         if len(line) - 1 < min_px and not keep:
             continue
+        if keep and len(line) - 1 < min_black_mm / pixel_mm and (free(line[0]) or free(line[-1])):
+            continue  # a stray spur where a border's middle is ambiguous, not a border
         pts = _smooth_open(np.array(line, dtype=float), smooth_px)
         xy = np.column_stack([(pts[:, 1] + origin[1]) * pixel_mm, (pts[:, 0] + origin[0]) * pixel_mm])
         if len(xy) > 2:

@@ -6,10 +6,18 @@ from __future__ import annotations
 import dataclasses
 from typing import Annotated
 
-from tactilemake.core.artifacts import AreaMap, BendGroup, Heights, LayerSet, Relief, UnnamedArea
+from tactilemake.core.artifacts import (
+    AreaMap,
+    BendGroup,
+    FragileFeature,
+    Heights,
+    LayerSet,
+    Relief,
+    UnnamedArea,
+)
 from tactilemake.core.constants import STACK_EPS
 from tactilemake.core.errors import StageError
-from tactilemake.speclang.model import PositiveMM, StageParams, at_most
+from tactilemake.speclang.model import NonNegativeMM, PositiveMM, StageParams, at_most
 from tactilemake.tasks.base import TaskContext
 
 NAME = "layers"
@@ -26,6 +34,15 @@ class Params(StageParams):
     simplify_mm: Annotated[PositiveMM, at_most(5.0)] = 0.05
     #: Height of engraved piece numbers (smaller in narrow pieces).
     label_mm: Annotated[PositiveMM, at_most(50.0)] = 4.0
+    #: Sheet thickness = height of one layer.
+    layer_mm: Annotated[PositiveMM, at_most(50.0)] = 1.0
+    #: Parts of a piece narrower than this are cut off (they would break); unset: the larger of
+    #: 1.5 mm and the sheet thickness; 0 keeps every feature.
+    min_feature_mm: Annotated[NonNegativeMM, at_most(20.0)] | None = None
+
+    def feature_mm(self) -> float:
+        """The smallest feature width in force."""
+        return max(1.5, self.layer_mm) if self.min_feature_mm is None else self.min_feature_mm
 
 
 def _ids(ids: list[str], most: int = 8) -> str:
@@ -69,11 +86,15 @@ def run(ctx: TaskContext, params: Params, areas: AreaMap, heights: Heights, reli
         pixel_mm=areas.pixel_mm,
         simplify_mm=params.simplify_mm,
         label_mm=params.label_mm,
+        min_feature_mm=params.feature_mm(),
         names=areas.names,
     )
     assembly = plan_assembly(result.pieces, result.stacks)
     # Built-in verification: the stacked layers must give back the solved relief.
+    # Where fragile features were cut off, the top is lower than the relief, never higher.
+    trimmed = result.trimmed if result.trimmed is not None else np.zeros(labels.shape, dtype=bool)
     err = np.abs(result.top - (surface + 1))
+    err[trimmed] = np.maximum(result.top[trimmed] - (surface[trimmed] + 1), 0)
     bend_px = is_bend[labels]
     flat_err = float(err[~bend_px].max()) if (~bend_px).any() else 0.0
     bend_err = float(err[bend_px].max()) if bend_px.any() else 0.0
@@ -98,6 +119,16 @@ def run(ctx: TaskContext, params: Params, areas: AreaMap, heights: Heights, reli
         ctx.warn(
             f"{len(small)} piece{'s' * (len(small) > 1)} smaller than "
             f"{SMALL_PIECE_MM2:g} mm2, hard to handle: {_ids(small)}; merge or enlarge their areas"
+        )
+    if result.trims:
+        whole = [t for t in result.trims if not t.piece]
+        total = sum(t.area_mm2 for t in result.trims)
+        ctx.note(
+            f"{len(result.trims)} feature{'s' * (len(result.trims) > 1)} narrower than "
+            f"{params.feature_mm():g} mm cut off ({total:.1f} mm2 in all), where the sheet would break: "
+            + _ids([f"{t.piece or t.layer} ({t.area_mm2:g} mm2)" for t in result.trims])
+            + (f"; {len(whole)} of them whole pieces" if whole else "")
+            + "; the manifest lists them (fragile_features)"
         )
     under = [p.id for p in pieces if p.label is not None and p.label.underside]
     if under:
@@ -128,6 +159,7 @@ def run(ctx: TaskContext, params: Params, areas: AreaMap, heights: Heights, reli
             "max_stretch_layers": round(stretch, 6),
         },
         bend_ranges=_bend_ranges(areas, surface, bend_px),
+        trims=tuple(FragileFeature(t.piece, t.layer, t.role, t.areas, t.area_mm2) for t in result.trims),
         top_layers=round(float(result.top.max()), 6),
         unnamed=tuple(UnnamedArea(a.name, a.at_mm, a.area_mm2) for a in areas.table if a.at_mm is not None),
     )

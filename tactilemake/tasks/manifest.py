@@ -91,6 +91,8 @@ def run(ctx: TaskContext, params: Params, layers: LayerSet, heights: Heights, ne
         "heights": {k: list(layers.bend_ranges.get(k, ())) or h for k, h in heights.heights.items()},
         "bend_groups": saved["bend_groups"],
         "unnamed_areas": saved["unnamed"],
+        # Parts of pieces narrower than min_feature_mm, cut off where the sheet would break.
+        "fragile_features": saved["fragile_features"],
         "verify": layers.verify,
         "verify_notes": VERIFY_NOTES,
         "gluing_order": list(layers.order),
