@@ -5,10 +5,14 @@ Every pixel is one of four states, drawn in four colours:
     white  flat interior     black  border (separates areas, ends bends)
     cyan   bend interior     red    bend border (separates areas inside a bend, keeps it whole)
 
-A PNG uses these colours directly (a grey image has only white and black). In an SVG,
-strokes are borders (red strokes, or class "bend-border", are bend borders; a later stroke
-wins where two cross, as on screen) and shapes filled cyan (or of class "bend") are bend
-interiors.
+A PNG uses these colours directly (a grey image has only white and black). An SVG is read
+as a viewer shows it (:mod:`tactilemake.io.svgdrawing`): a fill paints the state of its colour,
+as a PNG pixel of that colour would (black or dark: border, cyan: bend interior, red: bend
+border, white or light: flat), by its fill rule, with holes; shapes of class "bend" are bend
+interiors whatever their fill. Then every stroke is drawn over the fills as a 1-pixel border
+line (red strokes, or class "bend-border", are bend borders; a later stroke wins where two
+cross, as on screen). Drawing programs fill where a hand-written drawing strokes: potrace,
+Inkscape's Trace Bitmap, writes each border as a black shape with holes.
 
 A bend bends only between the flat areas it touches directly (cyan against white, or across
 a red line): a black border around a bend is a cut, not a seam.
@@ -17,6 +21,7 @@ a red line): a black border around a bend is a cut, not a seam.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -25,6 +30,8 @@ import numpy as np
 from tactilemake.core.constants import BYTES_PER_PIXEL, MAX_IMAGE_PIXELS, MM_PER_INCH, SVG_PX_PER_INCH
 from tactilemake.core.errors import DrawingProblem, ScaleProblem
 from tactilemake.core.pixels import BEND, BEND_BORDER, BORDER, FLAT
+from tactilemake.io.raster import closed, line_pixels, near_line_pixels, polygon_pixels
+from tactilemake.io.svgdrawing import Paint, outline_rings, read_svg, subpaths
 
 
 @dataclass(frozen=True)
@@ -127,145 +134,110 @@ def read_png_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: 
     return EdgeDrawing(state, float(pixel_mm), (1.0, 0.0, 0.0))
 
 
-def _polyline_pixels(points: np.ndarray) -> np.ndarray:
-    """8-connected pixels of the polyline through ``points`` (n, 2) (x, y) in pixel units."""
-    if len(points) == 1:
-        return np.floor(points).astype(np.int64)
-    delta = np.diff(points, axis=0)
-    steps = np.maximum(np.ceil(np.abs(delta).max(axis=1)), 1).astype(np.int64)  # (n-1,)
-    seg = np.repeat(np.arange(len(delta)), steps)
-    start = np.cumsum(steps) - steps
-    frac = (np.arange(steps.sum()) - np.repeat(start, steps)) / np.repeat(steps, steps)
-    pts = points[seg] + delta[seg] * frac[:, None]
-    pts = np.vstack([pts, points[-1:]])
-    return np.floor(pts).astype(np.int64)
+#: A black shape whose mean width (twice its area over its perimeter) is under this many
+#: pixels is thin: pixel centres along it may fall just outside it, leaving gaps.
+THIN_PX = 1.5
+#: A thin black shape also paints the pixels whose centres lie this close to its outline.
+#: Under half a pixel, so an outline along pixel edges adds nothing (a PNG traced with
+#: ``potrace -a 0`` comes back as its own pixels), and enough to keep a band 0.1 pixel wide
+#: 8-connected at any angle.
+NEAR_PX = 0.45
 
 
-def _classes(element) -> set[str]:
-    return set(str(element.values.get("class", "") or "").split())
+def _fill_state(paint: Paint) -> int | None:
+    """The pixel state a shape's fill paints (by class "bend", then by colour), or None."""
+    if "bend" in paint.classes:
+        return BEND
+    if paint.fill is None:
+        return None
+    return int(classify_rgb(np.array([[paint.fill]], dtype=np.uint8))[0, 0])
 
 
-def _is_bend_fill(element) -> bool:
-    fill = element.fill
-    cyan = fill is not None and fill.value is not None and fill.hex[:7].lower() == "#00ffff"
-    return cyan or "bend" in _classes(element)
+def _stroke_state(paint: Paint) -> int:
+    return BEND_BORDER if paint.stroke == (255, 0, 0) or "bend-border" in paint.classes else BORDER
 
 
-def _is_bend_border(element) -> bool:
-    stroke = element.stroke
-    red = stroke is not None and stroke.value is not None and stroke.hex[:7].lower() == "#ff0000"
-    return red or "bend-border" in _classes(element)
-
-
-def _subpaths(path, scale: float, limit: float = math.inf) -> list[np.ndarray]:
-    """Each subpath of an svgelements Path as an (n, 2) polyline in raster pixels.
-
-    A segment reaching more than ``limit`` raster pixels away from the page raises ValueError:
-    drawn point by point it would need memory without bound.
-    """
-    import svgelements as se
-
-    out: list[np.ndarray] = []
-    current: list[np.ndarray] = []
-    for seg in path:
-        if isinstance(seg, se.Move):
-            if current:
-                out.append(np.vstack(current))
-            current = []
-            continue
-        if seg.start is None or seg.end is None:
-            continue
-        x0, y0, x1, y1 = (v * scale for v in seg.bbox())
-        if not (max(-x0, -y0, x1, y1) <= limit):
-            raise ValueError(x0, y0, x1, y1)
-        n = max(2, math.ceil(seg.length(error=1e-3) * scale) + 1)
-        current.append(np.asarray(seg.npoint(np.linspace(0.0, 1.0, n)), dtype=float) * scale)
-    if current:
-        out.append(np.vstack(current))
-    return out
-
-
-def polygon_mask(ring: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
-    """Pixels whose centres lie inside the (n, 2) (x, y) polygon ``ring``."""
-    from skimage.draw import polygon
-
-    mask = np.zeros(shape, dtype=bool)
-    rr, cc = polygon(ring[:, 1] - 0.5, ring[:, 0] - 0.5, shape)
-    mask[rr, cc] = True
-    return mask
+def _fill(state: np.ndarray, rings: list[np.ndarray], kind: int, *, evenodd: bool) -> None:
+    """Paint the pixels whose centres a shape covers; a thin border shape, also those near its outline."""
+    inside = polygon_pixels(rings, state.shape, evenodd=evenodd)
+    state[inside] = kind
+    if kind not in (BORDER, BEND_BORDER) or not rings:
+        return
+    perimeter = sum(float(np.hypot(*np.diff(closed(r), axis=0).T).sum()) for r in rings)
+    if 2 * len(inside[0]) < THIN_PX * perimeter:
+        for ring in rings:
+            state[near_line_pixels(closed(ring), NEAR_PX, state.shape)] = kind
 
 
 def read_svg_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: float | None) -> EdgeDrawing:
-    """Rasterise every stroked shape of an SVG as a 1-pixel, 8-connected border line.
+    """Rasterise an SVG's fills by their colour, then its strokes as 1-pixel border lines over them.
 
     Seeds are given in the SVG's user units (its viewBox); the raster has ``pixel_mm``
     pixels and is ``width_mm`` wide (default: the SVG's own width).
     """
-    import svgelements as se
-
-    try:
-        svg = se.SVG.parse(str(path), reify=True, ppi=SVG_PX_PER_INCH)
-        if not isinstance(svg, se.SVG):
-            raise DrawingProblem(f"{shown} has no <svg> root element; export the drawing as SVG")
-        doc_w, doc_h = float(svg.width), float(svg.height)  # document size in CSS px
-        box = svg.viewbox
-        if box is not None and not (box.width > 0 and box.height > 0):
-            raise DrawingProblem(f"{shown}: its viewBox has no area ({box}); give it a width and height")
-    except DrawingProblem:
-        raise
-    except Exception as exc:  # svgelements raises many kinds on bad XML and bad sizes
-        raise DrawingProblem(f"{shown} is not a readable SVG ({exc.__class__.__name__}: {exc})") from None
-    if not (doc_w > 0 and doc_h > 0):
-        raise DrawingProblem(f"{shown} has no width and height; give the <svg> a width, height and viewBox")
-    own_mm = doc_w * MM_PER_INCH / SVG_PX_PER_INCH
+    svg = read_svg(path, shown)
+    own_mm = svg.width * MM_PER_INCH / SVG_PX_PER_INCH
     width_mm = width_mm or own_mm
     pixel_mm = pixel_mm or 0.2
     cols = max(1, round(width_mm / pixel_mm))
-    scale = cols / doc_w  # raster px per document px
-    rows = max(1, round(doc_h * scale))
+    scale = cols / svg.width  # raster px per document px
+    rows = max(1, round(svg.height * scale))
     _check_size(rows, cols, shown, "raise pixel_mm or lower width_mm")
     state = np.zeros((rows, cols), dtype=np.uint8)
-    shapes = [e for e in svg.elements() if isinstance(e, se.Shape) and not isinstance(e, se.SVG)]
     reach = 3.0 * max(rows, cols)  # paths may overhang the page, but not without bound
 
-    def lines_of(element) -> list[np.ndarray]:
+    def lines_of(paint: Paint, flatten: Callable[..., list[np.ndarray]] = subpaths) -> list[np.ndarray]:
         try:
-            return _subpaths(se.Path(element), scale, reach)
+            return flatten(paint.path, scale, reach)
         except ValueError as exc:
-            what = element.values.get("id") or element.__class__.__name__.lower()
             x0, y0, x1, y1 = (v * width_mm / cols for v in exc.args)
             raise DrawingProblem(
-                f"{shown}: {what} reaches far outside the page, from ({x0:.4g}, {y0:.4g}) to "
+                f"{shown}: {paint.name} reaches far outside the page, from ({x0:.4g}, {y0:.4g}) to "
                 f"({x1:.4g}, {y1:.4g}) mm; crop the drawing to its page or remove the stray path"
             ) from None
 
-    # Bend fills first, so that strokes drawn over them stay borders.
-    for element in shapes:
-        if _is_bend_fill(element):
-            inside = np.zeros((rows, cols), dtype=bool)
-            for ring in lines_of(element):
-                inside ^= polygon_mask(ring, (rows, cols))  # even-odd within one shape
-            state[inside] = BEND
-    for element in shapes:
-        if element.stroke is None or element.stroke.value is None:
+    def draw(line: np.ndarray, kind: int) -> None:
+        pix = line_pixels(line)
+        keep = (pix[:, 0] >= 0) & (pix[:, 0] < cols) & (pix[:, 1] >= 0) & (pix[:, 1] < rows)
+        state[pix[keep, 1], pix[keep, 0]] = kind
+
+    # Fills first, in painter's order, so that strokes drawn over them stay borders.
+    for paint in svg.paints:
+        kind = _fill_state(paint)
+        if kind is None:
             continue
-        kind = BEND_BORDER if _is_bend_border(element) else BORDER
-        for line in lines_of(element):
-            pix = _polyline_pixels(line)
-            keep = (pix[:, 0] >= 0) & (pix[:, 0] < cols) & (pix[:, 1] >= 0) & (pix[:, 1] < rows)
+        _fill(state, lines_of(paint, outline_rings), kind, evenodd=paint.evenodd)
+    for paint in svg.paints:
+        if paint.stroke is None:
+            continue
+        kind = _stroke_state(paint)
+        for line in lines_of(paint):
             # Painter's order, as the SVG shows it: a red stroke drawn over a black one is a seam.
-            state[pix[keep, 1], pix[keep, 0]] = kind
-    # User units -> raster pixels, through the transform svgelements applied to the strokes
-    # (viewBox scale and the centring of preserveAspectRatio).
-    m = se.Matrix(svg.viewbox_transform) if svg.viewbox is not None else se.Matrix()
-    if abs(m.b) > 1e-12 or abs(m.c) > 1e-12 or abs(abs(m.a) - abs(m.d)) > 1e-9 * abs(m.a):
-        raise DrawingProblem(
-            f"{shown}: its viewBox is stretched unevenly; give the <svg> width and "
-            "height in the proportions of its viewBox",
+            draw(line, kind)
+    if not ((state == BORDER) | (state == BEND_BORDER)).any():
+        raise DrawingProblem(_no_border(shown, svg.paints))
+    unit, x0, y0 = svg.user
+    # col = (x * unit + e) * scale  =  (x - x0) * unit * scale
+    return EdgeDrawing(state, width_mm / cols, (unit * scale, x0, y0))
+
+
+def _no_border(shown: str, paints: tuple[Paint, ...]) -> str:
+    """Why an SVG gave no border pixel, and what to do."""
+    rule = "strokes of any colour and fills of black (#000000) or another dark colour are borders"
+    drawn = sum(p.stroke is not None or _fill_state(p) in (BORDER, BEND_BORDER) for p in paints)
+    if drawn:
+        lie = "shapes lie" if drawn > 1 else "shape lies"
+        return (
+            f"no border found in {shown}: {rule}, and its {drawn} border {lie} outside its page or "
+            "under light fills; move them onto the page (the viewBox)"
         )
-    # col = (x * a + e) * scale  =  (x - x0) * unit  with  unit = a * scale, x0 = -e / a
-    to_px = (m.a * scale, -m.e / m.a, -m.f / m.d)
-    return EdgeDrawing(state, width_mm / cols, to_px)
+    found = "it shows no shape"
+    if paints:
+        found = f"none of its {len(paints)} visible shapes is stroked or filled dark"
+    return (
+        f"no border found in {shown}: {rule}, and {found} (hidden layers, text and images do not "
+        "count); draw the borders as lines or black shapes in a visible layer"
+    )
 
 
 def read_edges(path: Path, shown: str, *, width_mm: float | None, pixel_mm: float | None) -> EdgeDrawing:
