@@ -1,4 +1,4 @@
-"""Source kind ``edges``: an edge drawing (PNG: black borders on white; SVG: stroked paths),
+"""Source kind ``edges``: an edge drawing (PNG: black borders on white; SVG: black strokes or fills),
 optionally with the painting it outlines, rasterised at ``pixel_mm`` (or to ``width_mm``)."""
 
 from __future__ import annotations
