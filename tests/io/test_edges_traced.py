@@ -9,15 +9,21 @@ region as one filled path, its white islands as holes (subpaths wound the other 
 the nonzero rule), inside ``<g transform="translate(0,120) scale(0.1,-0.1)">`` on a page of
 160 x 120 pt: every border there is a fill, and none a stroke.
 
-How close the two must be. potrace fits its curves to the outline of the black pixels: straight
-runs stay on the pixel edges, and corners and slopes move by less than a pixel (its polygon
-keeps each vertex within half a pixel of the outline, and the curve optimiser adds at most 0.2
-pixel). So every pixel whose state differs lies 8-adjacent to a pixel of the other state in the
-PNG, and, since label_areas gives each border pixel to the nearest area, the label maps differ
-only on pixels that are borders in the PNG. The areas are the same, with the same neighbours;
-the smallest ratio of area to border length here (the disc: 1456 pixels, radius 20) bounds
-the IoU of each area by about 1 - (half its 3-pixel border ring) / area: measured 0.980, asserted
-0.97.
+How close the two must be. potrace fits its curves to the outline of the black pixels:
+straight runs stay on pixel edges, corners and curves move by less than a pixel (its polygon
+keeps each vertex within half a pixel of the outline; the curve optimiser adds at most 0.2
+pixel). Asserted:
+
+1. every pixel whose state changed touches (8-adjacent) a pixel of the other state in the PNG,
+   and fewer than 3 % of the PNG's border pixels changed (measured 56 of 2994);
+2. the label maps differ only on pixels that are borders in the PNG: label_areas gives each
+   border pixel to the nearest area, and moving a border's edges by under a pixel moves where
+   it is split by no more (measured 31 pixels);
+3. the same area names, no unnamed area in either, the same neighbours;
+4. IoU of each area: the disc is the only one with a curved border; were its whole circumference
+   (2 pi x 21.5, about 135 pixels) to change hands, its IoU would be (1456 - 135) / (1456 + 135)
+   = 0.83; measured 0.980, asserted 0.97. The areas with straight borders lose almost nothing
+   (measured 0.9965 and up), asserted 0.995.
 """
 
 from __future__ import annotations
@@ -128,7 +134,7 @@ def test_the_traced_svg_builds_the_areas_of_the_png():
     assert was_border[differ].all()
     for k, name in enumerate(SEEDS, start=1):
         a, b = png_areas.labels == k, svg_areas.labels == k
-        assert (a & b).sum() / (a | b).sum() >= 0.97, name
+        assert (a & b).sum() / (a | b).sum() >= (0.97 if name == "disc" else 0.995), name
     assert neighbours(png_areas.labels, png_areas.names) == ADJACENT
     assert neighbours(svg_areas.labels, svg_areas.names) == ADJACENT
 
