@@ -10,12 +10,13 @@ is cheap: a no-op build loads neither pydantic nor doit.
 
 from __future__ import annotations
 
+import re
 import sys
 from pathlib import Path
 from typing import IO, TYPE_CHECKING
 
-from tactilemake.core.errors import SpecError, TactileError
-from tactilemake.engine.report import BuildReport
+from tactilemake.core.errors import SpecError, SpecErrors, TactileError
+from tactilemake.engine.report import BuildReport, Remark
 
 if TYPE_CHECKING:
     from tactilemake.engine.plan import PlannedTask
@@ -23,6 +24,21 @@ if TYPE_CHECKING:
     from tactilemake.speclang.model import SpecFile
 
 DEFAULT_TARGET = "specs"
+#: A task name on the command line: ``<spec>:<stage>`` or ``<spec>:<stage>@<output>``.
+TASK_NAME = re.compile(r"[a-z0-9][a-z0-9_-]*:[^\s/:]+")
+
+
+def split_targets(project: Path, targets: list[str] | tuple[str, ...]) -> tuple[list[str], list[str]]:
+    """``targets`` as (spec files and folders, task names). A target is a task name if it looks
+    like one (``madonna:nest``) and no file of that name exists."""
+    paths, names = [], []
+    for target in targets:
+        path = Path(target)
+        if TASK_NAME.fullmatch(target) and not (path if path.is_absolute() else project / path).exists():
+            names.append(target)
+        else:
+            paths.append(target)
+    return paths, names
 
 
 def spec_paths(project: Path, targets: list[str] | tuple[str, ...] = ()) -> list[Path]:
@@ -59,13 +75,49 @@ def plan(specs: list[SpecFile], recipes: RecipeSet) -> list[PlannedTask]:
     return [t for spec in specs for t in plan_spec(spec, recipes)]
 
 
+def select(tasks: list[PlannedTask], names: list[str]) -> list[PlannedTask]:
+    """The tasks ``names`` name and every task they need, upstream first.
+
+    ``<spec>:<stage>`` names the stage's task and its variants (``<spec>:<stage>@<output>``).
+    An unknown name is a :class:`TactileError` that lists the known ones.
+    """
+    import difflib
+
+    by_name = {t.name: t for t in tasks}
+    wanted: set[str] = set()
+    for name in names:
+        found = [t for t in by_name if t == name or t.startswith(f"{name}@")]
+        if not found:
+            close = difflib.get_close_matches(name, list(by_name), n=1)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise TactileError(f"{name}: no such task{hint}; the tasks are: {', '.join(by_name)}")
+        wanted.update(found)
+    todo = list(wanted)
+    while todo:
+        for up in by_name[todo.pop()].upstream:
+            if up not in wanted:
+                wanted.add(up)
+                todo.append(up)
+    return [t for t in tasks if t.name in wanted]
+
+
+def plan_targets(project: Path, targets: list[str] | tuple[str, ...] = ()) -> list[PlannedTask]:
+    """The tasks of the specs ``targets`` name, or of the task names among them and what they need."""
+    paths, names = split_targets(project, targets)
+    tasks = plan(*load(project, paths))
+    return select(tasks, names) if names else tasks
+
+
 def build(
     project: Path, targets: list[str] | tuple[str, ...] = (), *, jobs: int = 1, stream: IO[str] | None = None
 ) -> BuildReport:
     """Bring every output of the specs up to date; return what happened to each task.
 
-    One build of a project runs at a time: a second one waits for the first (see
-    :mod:`tactilemake.engine.lock`). ``jobs`` is capped by the task count and the processors.
+    ``targets`` are spec files and folders (default: specs/), or task names (``madonna:nest``):
+    then only those tasks of the specs in specs/ (or in the folders given) and the tasks they
+    need are brought up to date. One build of a project runs at a time: a second one waits for
+    the first (see :mod:`tactilemake.engine.lock`). ``jobs`` is capped by the task count and
+    the processors.
     """
     import os
 
@@ -73,10 +125,11 @@ def build(
 
     if jobs < 1:
         raise TactileError(f"-j/--jobs must be at least 1, got {jobs}")
-    paths = spec_paths(project, targets)
-    done = stamp.still_built(project, paths)
+    spec_targets, names = split_targets(project, targets)
+    paths = spec_paths(project, spec_targets)
+    done = None if names else stamp.still_built(project, paths)
     if done is not None:  # nothing changed since the last complete build
-        return BuildReport.all_up_to_date(done)
+        return _still_built(done, stream or sys.stdout)
 
     from tactilemake.engine import paths as out_paths
     from tactilemake.engine import receipts
@@ -88,26 +141,38 @@ def build(
     before = stamp.snapshot(project, paths, [])
     specs, recipes = load_specs(project, paths)  # a spec with mistakes stops here, out/ untouched
     tasks = plan(specs, recipes)
+    chosen = select(tasks, names) if names else tasks
     out = str(out_paths.out_root(project))
     files = [f for t in tasks for f in t.file_dep if not f.startswith(out)]
     before.update({f: sig for f, sig in stamp.snapshot(project, [], files).items() if f not in before})
     with project_lock(project):
-        done = stamp.still_built(project, paths)  # the build we waited for may have done it all
+        done = (
+            None if names else stamp.still_built(project, paths)
+        )  # the build we waited for may have done it
         if done is not None:
-            return BuildReport.all_up_to_date(done)
+            return _still_built(done, stream or sys.stdout)
         folders = [Path(t.job.receipt).parent for t in tasks]
         folders += [Path(target.rstrip("/")) for t in tasks for target in t.targets if target.endswith("/")]
         receipts.check_no_links(project, [Path(t.job.out) for t in tasks] + folders)
-        remove_unplanned(project, [s.name for s in specs], tasks)
-        jobs = max(1, min(jobs, len(tasks), os.cpu_count() or 1))
+        remove_unplanned(project, [s.name for s in specs], tasks)  # the whole plan, even for a few tasks
+        jobs = max(1, min(jobs, len(chosen), os.cpu_count() or 1))
         with _term_as_interrupt():
-            report = run_tasks(tasks, project, jobs=jobs, stream=stream or sys.stdout)
+            report = run_tasks(chosen, project, jobs=jobs, stream=stream or sys.stdout)
         for spec in specs:  # folders whose files an earlier build wrote and this one took back
             receipts.remove_empty_dirs(out_paths.spec_dir(project, spec.name))
-        if report.ok:
+        if report.ok and not names:
             # doit's own state too: if it is damaged or reset, the next build goes through doit.
             after = [str(out_paths.state_file(project))]
-            stamp.record(project, paths, before, after, written_files(tasks), [t.name for t in tasks])
+            said = [(r.task, r.level, r.file, r.text) for r in report.remarks if r.level == "warning"]
+            stamp.record(project, paths, before, after, written_files(tasks), [t.name for t in tasks], said)
+    return report
+
+
+def _still_built(done: tuple[list[str], list[tuple[str, str, str, str]]], stream: IO[str]) -> BuildReport:
+    """The report of a no-op build: every task up to date, their warnings said again."""
+    report = BuildReport.all_up_to_date(done[0], [Remark(*said) for said in done[1]])
+    for remark in report.remarks:
+        stream.write(remark.line() + "\n")
     return report
 
 
@@ -135,19 +200,24 @@ def _term_as_interrupt():
     return handler()
 
 
-def validate(project: Path, targets: list[str] | tuple[str, ...] = ()) -> list[SpecFile]:
-    """Load the specs and run the checks that read their input files; build nothing."""
-    from tactilemake.engine.project import input_problems
+def validate(project: Path, targets: list[str] | tuple[str, ...] = ()) -> tuple[list[SpecFile], list[Remark]]:
+    """Load the specs and run the checks that read their input files; build nothing.
+
+    Returns the specs and what a build would warn about them before any height is solved: the
+    remarks of the stages that read only input files (``areas``: unnamed areas, with seeds to
+    paste into the spec), recorded by the last build on the same inputs or found here.
+    """
+    from tactilemake.engine.project import input_problems, source_remarks
 
     specs, recipes = load(project, targets)
     errors = []
     for spec in specs:
         problems = input_problems(spec, recipes)
         if problems:
-            errors.append(str(SpecError(spec.shown, problems)))
+            errors.append(SpecError(spec.shown, problems))
     if errors:
-        raise TactileError("\n".join(errors))
-    return specs
+        raise SpecErrors(errors)
+    return specs, source_remarks(project, plan(specs, recipes))
 
 
 def clean(project: Path, targets: list[str] | tuple[str, ...] = ()) -> tuple[list[Path], list[Path]]:
@@ -155,6 +225,7 @@ def clean(project: Path, targets: list[str] | tuple[str, ...] = ()) -> tuple[lis
     and removed, and the files left because no build of theirs wrote them."""
     from tactilemake.engine import paths, receipts, stamp
     from tactilemake.engine.lock import project_lock
+    from tactilemake.engine.remarks import record_path
     from tactilemake.engine.runner import forget
 
     specs, recipes = load(project, targets)
@@ -176,6 +247,9 @@ def clean(project: Path, targets: list[str] | tuple[str, ...] = ()) -> tuple[lis
                 if data is not None:
                     receipts.forget_files(project, data)
                 receipt.unlink()
+            record = record_path(project, spec.name)
+            if record.is_file() and not record.is_symlink():
+                record.unlink()
             receipts.remove_empty_dirs(folder)
             if folder.exists():
                 left += sorted(p for p in folder.rglob("*") if not p.is_dir())

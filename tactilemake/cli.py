@@ -3,18 +3,32 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
 from pathlib import Path
 
 from tactilemake import __version__
 from tactilemake.core.errors import TactileError
+from tactilemake.engine.report import ProblemJSON, error_problems, problem_json, stopped_json
 
 DEFAULT_TARGET = "specs"
 
 
-def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
+class _UsageError(Exception):
+    """A command line argparse rejects, under ``build --json``."""
+
+
+class _RaisingParser(argparse.ArgumentParser):
+    """Raises a usage error instead of exiting, so that ``build --json`` can answer it in JSON."""
+
+    def error(self, message: str):  # type: ignore[override]
+        raise _UsageError(f"{self.prog}: error: {message}")
+
+
+def _parser(raising: bool = False) -> argparse.ArgumentParser:
+    cls = _RaisingParser if raising else argparse.ArgumentParser
+    p = cls(
         prog="tactilemake",
         description="Build tactile graphics (layered depth diagrams, reliefs, tactile drawings) "
         "from YAML specs. Only what changed is rebuilt.",
@@ -28,45 +42,60 @@ def _parser() -> argparse.ArgumentParser:
         default=".",
         help="project directory holding specs/, recipes/ and out/ (default: .)",
     )
-    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    sub = p.add_subparsers(dest="command", required=True, metavar="COMMAND", parser_class=cls)
 
-    def targets(cmd: argparse.ArgumentParser) -> None:
+    def targets(cmd: argparse.ArgumentParser, tasks: bool = False) -> None:
         cmd.add_argument(
             "targets",
             nargs="*",
-            metavar="SPEC|DIR",
-            help=f"spec files or folders of specs (default: {DEFAULT_TARGET}/)",
+            metavar="SPEC|DIR|TASK" if tasks else "SPEC|DIR",
+            help=f"spec files or folders of specs (default: {DEFAULT_TARGET}/)"
+            + (", or task names such as madonna:nest (that task and the tasks it needs)" if tasks else ""),
         )
 
     b = sub.add_parser("build", help="build the outputs of specs, redoing only what changed")
-    targets(b)
+    targets(b, tasks=True)
     b.add_argument("-j", "--jobs", type=int, default=1, metavar="N", help="run N independent tasks at once")
-    b.add_argument("--json", action="store_true", help="print a machine-readable report on stdout")
+    b.add_argument(
+        "--json",
+        action="store_true",
+        help="print a JSON report on stdout, whatever happens (human lines go to stderr)",
+    )
     targets(sub.add_parser("validate", help="load and check specs and their inputs; build nothing"))
     targets(sub.add_parser("list", help="list specs and their outputs"))
-    targets(sub.add_parser("graph", help="print the task graph as text"))
-    targets(sub.add_parser("clean", help="delete what specs built (out/<spec>/)"))
+    targets(sub.add_parser("graph", help="print the task graph as text"), tasks=True)
+    c = sub.add_parser("clean", help="delete what specs built (out/<spec>/)")
+    targets(c)
+    c.add_argument("--all", action="store_true", help="clean every spec in specs/ without asking")
     return p
-
-
-def _report(report, as_json: bool) -> int:
-    if as_json:
-        print(json.dumps(report.as_json()))
-    print(report.summary(), file=sys.stderr if as_json else sys.stdout)
-    return 0 if report.ok else 1
 
 
 def cmd_build(args, project: Path) -> int:
     from tactilemake import api
 
-    report = api.build(project, args.targets, jobs=args.jobs, stream=sys.stderr if args.json else sys.stdout)
-    return _report(report, args.json)
+    if not args.json:
+        report = api.build(project, args.targets, jobs=args.jobs, stream=sys.stdout)
+        print(report.summary())
+        return 0 if report.ok else 1
+    # stdout is the JSON report's alone: whatever else would go there goes to stderr.
+    with contextlib.redirect_stdout(sys.stderr):
+        report = api.build(project, args.targets, jobs=args.jobs, stream=sys.stderr)
+    _print_json(report.as_json())
+    print(report.summary(), file=sys.stderr)
+    return 0 if report.ok else 1
+
+
+def _print_json(data: dict) -> None:
+    sys.stdout.write(json.dumps(data, ensure_ascii=False) + "\n")
+    sys.stdout.flush()
 
 
 def cmd_validate(args, project: Path) -> int:
     from tactilemake import api
 
-    specs = api.validate(project, args.targets)
+    specs, remarks = api.validate(project, args.targets)
+    for remark in remarks:
+        print(remark.line())
     print(f"{len(specs)} spec{'s' * (len(specs) != 1)} valid")
     return 0
 
@@ -87,7 +116,7 @@ def cmd_list(args, project: Path) -> int:
 def cmd_graph(args, project: Path) -> int:
     from tactilemake import api
 
-    for task in api.plan(*api.load(project, args.targets)):
+    for task in api.plan_targets(project, args.targets):
         after = ", ".join(task.upstream) or "-"
         print(f"{task.name}  <- {after}")
         for target in task.targets:
@@ -97,7 +126,23 @@ def cmd_graph(args, project: Path) -> int:
 
 def cmd_clean(args, project: Path) -> int:
     from tactilemake import api
+    from tactilemake.engine import paths
 
+    if args.all and args.targets:
+        raise TactileError("clean: give either --all or spec files and folders, not both")
+    if not args.all and not args.targets:
+        where = f"every spec in {DEFAULT_TARGET}/"
+        if not sys.stdin.isatty():
+            raise TactileError(
+                f"clean without a spec deletes what {where} built; pass --all to do so, or name the "
+                f"specs to clean (tactilemake clean {DEFAULT_TARGET}/madonna.yaml)"
+            )
+        specs, _ = api.load(project, [])
+        shown = ", ".join(f"{paths.spec_dir(project, s.name).relative_to(project)}/" for s in specs)
+        answer = input(f"delete everything built for {where} ({shown})? [y/N] ")
+        if answer.strip().lower() not in ("y", "yes"):
+            print("nothing deleted")
+            return 1
     removed, left = api.clean(project, args.targets)
     for folder in removed:
         print(f"removed {folder.relative_to(project)}/")
@@ -117,7 +162,14 @@ COMMANDS = {
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = _parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    # ``build --json`` answers in JSON whatever happens, a usage error included.
+    as_json = "build" in argv and "--json" in argv
+    try:
+        args = _parser(raising=as_json).parse_args(argv)
+    except _UsageError as exc:
+        return _fail(True, str(exc), [problem_json(None, None, "", str(exc))], 2)
+    as_json = getattr(args, "json", False)
     try:
         if "\0" in args.project or any("\0" in t for t in getattr(args, "targets", ())):
             raise TactileError("a path on the command line holds a NUL character; no file name can")
@@ -126,32 +178,37 @@ def main(argv: list[str] | None = None) -> int:
             raise TactileError(f"{args.project}: project directory not found")
         return COMMANDS[args.command](args, project)
     except TactileError as exc:
-        print(exc, file=sys.stderr)
-        return 1
+        return _fail(as_json, str(exc), error_problems(exc), 1)
     except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return 130
+        return _fail(as_json, "interrupted", [problem_json(None, None, "", "interrupted")], 130)
     except OSError as exc:
         from tactilemake.engine.execute import describe_os_error
 
-        print(f"tactilemake: {describe_os_error(exc)}", file=sys.stderr)
-        return 1
+        text = f"tactilemake: {describe_os_error(exc)}"
+        return _fail(as_json, text, [problem_json(None, None, "", text)], 1)
     except Exception as exc:  # a bug: one line here, the traceback in a log file
-        return _report_bug(exc)
+        text = _report_bug(exc)
+        return _fail(as_json, text, [problem_json(None, None, "", text)], 2)
 
 
-def _report_bug(exc: Exception) -> int:
+def _fail(as_json: bool, text: str, problems: list[ProblemJSON], code: int) -> int:
+    """Say why a command stopped (stderr), and under ``--json`` the same as a report on stdout."""
+    print(text, file=sys.stderr)
+    if as_json:
+        _print_json(stopped_json(problems))
+    return code
+
+
+def _report_bug(exc: Exception) -> str:
     import tempfile
     import traceback
 
     with tempfile.NamedTemporaryFile("w", prefix="tactilemake-crash-", suffix=".log", delete=False) as log:
         log.write(traceback.format_exc())
-    print(
+    return (
         f"tactilemake: internal error ({type(exc).__name__}: {exc}); this is a bug, please report it "
-        f"with {log.name}",
-        file=sys.stderr,
+        f"with {log.name}"
     )
-    return 2
 
 
 if __name__ == "__main__":

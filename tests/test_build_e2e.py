@@ -146,7 +146,9 @@ def test_second_build_is_a_no_op(cli, project):
 def test_json_report(cli, project):
     result = build(cli, project, "--json")
     report = json.loads(result.out)
-    assert list(report) == ["tasks"]
+    assert list(report) == ["ok", "summary", "tasks", "warnings", "notes", "errors"]
+    assert (report["ok"], report["summary"]) == (True, f"built {len(TASKS)}, up to date 0, failed 0")
+    assert (report["warnings"], report["errors"]) == ([], [])
     assert [list(t) for t in report["tasks"]] == [["name", "status", "seconds"]] * len(TASKS)
     assert [t["name"] for t in report["tasks"]] == TASKS
     assert {t["status"] for t in report["tasks"]} == {"run"}
@@ -158,7 +160,7 @@ def test_json_report(cli, project):
 
 def test_clean_builds_are_byte_identical(cli, built, tmp_path):
     first = tree_bytes(built.root / "out" / "t")
-    assert cli("-C", str(built.root), "clean").code == 0
+    assert cli("-C", str(built.root), "clean", "--all").code == 0
     build(cli, built)
     assert tree_bytes(built.root / "out" / "t") == first
     # The same project built elsewhere gives the same bytes too (no absolute paths inside).
@@ -202,7 +204,7 @@ def test_rewriting_the_same_edge_image_changes_nothing(cli, built):
 
 def test_editing_the_title_rewrites_only_files_that_show_it(cli, built):
     built.edit("title: Test", "title: Madonna")
-    assert ran(cli, built) == ["t:sheets", "t:layer-svgs", "t:guide", "t:manifest"]
+    assert ran(cli, built) == ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest"]
     assert built.manifest()["title"] == "Madonna"
 
 

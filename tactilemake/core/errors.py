@@ -26,6 +26,14 @@ class SpecError(TactileError):
         return "\n".join(lines)
 
 
+class SpecErrors(TactileError):
+    """The problems of several spec files, reported at once: one :class:`SpecError` per file."""
+
+    def __init__(self, errors: list[SpecError]):
+        self.errors = errors
+        super().__init__("\n".join(str(e) for e in errors))
+
+
 class StageError(TactileError):
     """A stage could not run on its inputs (bad image, unsolvable geometry...)."""
 

@@ -29,9 +29,10 @@ def run_job(job: Job) -> Any:
         return _run(job)
     except InputProblem as exc:
         where = spec_field(exc, job.drawing_field)
-        return TaskFailed(
-            str(SpecError(job.spec_file, [(nearest_line(job.lines, where), where, exc.message)]))
-        )
+        error = SpecError(job.spec_file, [(nearest_line(job.lines, where), where, exc.message)])
+        failed = TaskFailed(str(error))
+        failed.problems = error.problems  # type: ignore[attr-defined]  # for build --json (engine.runner)
+        return failed
     except StageError as exc:
         return TaskFailed(str(exc))
     except TactileError as exc:

@@ -5,8 +5,10 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from tactilemake.core.errors import InputProblem, SpecError, TactileError
+from tactilemake.core.errors import InputProblem, SpecError, SpecErrors
+from tactilemake.engine.report import Remark
 from tactilemake.recipes import RecipeSet, load_recipes, resolve_output
 from tactilemake.speclang.load import load_spec
 from tactilemake.speclang.model import SpecFile
@@ -15,6 +17,9 @@ from tactilemake.speclang.sources import kind_of
 from tactilemake.speclang.yamlfile import format_loc
 from tactilemake.tasks.base import Stage, spec_field
 from tactilemake.tasks.catalog import catalog
+
+if TYPE_CHECKING:
+    from tactilemake.engine.plan import PlannedTask
 
 
 def load_one(path: Path, project: Path, recipes: RecipeSet) -> SpecFile:
@@ -90,22 +95,24 @@ def _loc(field: str) -> tuple[str | int, ...]:
 def load_specs(project: Path, paths: list[Path]) -> tuple[list[SpecFile], RecipeSet]:
     """Every spec of ``paths``; all problems of all files in one error."""
     recipes = load_recipes(project)
-    specs, errors = [], []
+    specs: list[SpecFile] = []
+    errors: list[SpecError] = []
     for path in paths:
         try:
             specs.append(load_one(path, project, recipes))
         except SpecError as exc:
-            errors.append(str(exc))
+            errors.append(exc)
     by_name: dict[str, str] = {}
     for spec in specs:
         if spec.name in by_name:
-            errors.append(
-                f"{spec.shown}: name: spec name {spec.name!r} is used by {by_name[spec.name]} too; "
+            message = (
+                f"spec name {spec.name!r} is used by {by_name[spec.name]} too; "
                 "names must be unique (they name the out/ folder)"
             )
+            errors.append(SpecError(spec.shown, [(None, "name", message)]))
         by_name.setdefault(spec.name, spec.shown)
     if errors:
-        raise TactileError("\n".join(errors))
+        raise SpecErrors(errors)
     return specs, recipes
 
 
@@ -124,3 +131,39 @@ def input_problems(spec: SpecFile, recipes: RecipeSet) -> list[Problem]:
             where = spec_field(p, drawing)
             problems.append((spec.line(where), where, p.message))
     return problems
+
+
+def source_remarks(project: Path, tasks: list[PlannedTask]) -> list[Remark]:
+    """What the tasks that read only input files (``areas``) say about their spec, in plan order.
+
+    For ``tactilemake validate``: a task's remarks are those its last build recorded if that run
+    had the same configuration and input contents (see :mod:`tactilemake.engine.remarks`);
+    otherwise the stage runs here, in memory, and what it makes is dropped. Nothing is written.
+    A problem only the run finds is raised as the :class:`SpecError` a build would report.
+    """
+    from tactilemake.core.digest import file_digest
+    from tactilemake.engine.remarks import Records
+    from tactilemake.speclang.yamlfile import nearest_line
+    from tactilemake.tasks.base import TaskContext
+
+    stages = catalog()
+    records = Records(project)
+    found: list[Remark] = []
+    for task in tasks:
+        job, stage = task.job, stages[task.job.stage]
+        if stage.READS or stage.MAKES is None:
+            continue
+        key = job.key([], [file_digest(Path(f)) for f in job.files])
+        said = records.said(job.spec, task.name, [job.config_key, key])
+        if said is None:
+            ctx = TaskContext(job, key)
+            try:
+                stage.run(ctx, job.params)
+            except InputProblem as exc:
+                where = spec_field(exc, job.drawing_field)
+                raise SpecError(
+                    job.spec_file, [(nearest_line(job.lines, where), where, exc.message)]
+                ) from None
+            said = ctx.remarks
+        found += [Remark(task.name, level, job.spec_file, text) for level, text in said]
+    return found

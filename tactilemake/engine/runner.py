@@ -13,16 +13,30 @@ from typing import IO, Any
 from tactilemake.core.errors import TactileError
 from tactilemake.engine import paths, receipts
 from tactilemake.engine.plan import PlannedTask, to_doit
-from tactilemake.engine.report import BuildReport, TaskReport
+from tactilemake.engine.remarks import Records, rerun_unrecorded
+from tactilemake.engine.report import BuildReport, Remark, TaskReport, problem_json
 
 
 class Reporter:
-    """doit reporter: records every task; prints each as it finishes."""
+    """doit reporter: records every task and what it said; prints each as it finishes.
 
-    def __init__(self, stream: IO[str], total: int):
+    A task that runs has its warnings and notes recorded beside its receipt (see
+    :mod:`tactilemake.engine.remarks`); an up-to-date task prints the warnings of its last run
+    again.
+    """
+
+    def __init__(
+        self,
+        stream: IO[str],
+        total: int,
+        tasks: list[PlannedTask] | None = None,
+        records: Records | None = None,
+    ):
         self.stream = stream
         self.total = total
         self.report = BuildReport()
+        self.jobs = {t.name: t.job for t in tasks or ()}
+        self.records = records
         self._start: dict[str, float] = {}
         self._bar: Any = None
         self._bar_task: Any = None
@@ -53,18 +67,42 @@ class Reporter:
 
     def add_success(self, task):
         self._done(task.name, "run")
-        for warning in (task.values or {}).get("warnings", ()):
-            self.say(warning)
+        job = self.jobs.get(task.name)
+        said = [Remark.parse(task.name, job.spec_file if job else "", line) for line in self._said(task)]
+        self._repeat(said)
+        if job is not None and self.records is not None:
+            try:
+                self.records.put(job.spec, task.name, Path(job.receipt), [(r.level, r.text) for r in said])
+            except OSError as exc:  # the next build runs the task again, to say it again
+                self.say(f"{task.name}: its warnings could not be recorded ({exc.strerror}); it runs again")
+
+    @staticmethod
+    def _said(task) -> list[str]:
+        said = (task.values or {}).get("warnings", ())
+        return [s for s in said if isinstance(s, str)] if isinstance(said, list | tuple) else []
 
     def add_failure(self, task, fail):
         from doit.exceptions import TaskFailed
 
         message = fail.message if isinstance(fail, TaskFailed) else fail.get_msg()
-        self._done(task.name, "failed", message)
+        problems = getattr(fail, "problems", None)
+        job = self.jobs.get(task.name)
+        found = [problem_json(job.spec_file if job else None, *p) for p in problems or ()]
+        self._done(task.name, "failed", message, found)
 
     def skip_uptodate(self, task):
         self.report.tasks.append(TaskReport(task.name, "up-to-date", 0.0))
+        job = self.jobs.get(task.name)
+        if job is not None and self.records is not None:
+            # Warnings again, for every CI log; a note is said once, by the run that made it.
+            said = self.records.get(job.spec, task.name, Path(job.receipt)) or []
+            self._repeat([Remark(task.name, lv, job.spec_file, text) for lv, text in said if lv == "warning"])
         self._advance()
+
+    def _repeat(self, said: list[Remark]) -> None:
+        for remark in said:
+            self.report.remarks.append(remark)
+            self.say(remark.line())
 
     def skip_ignore(self, task):
         pass
@@ -83,9 +121,9 @@ class Reporter:
             self._bar.stop()
 
     # ---------------------------------------------------------------------------------------------
-    def _done(self, name: str, status: str, message: str = "") -> None:
+    def _done(self, name: str, status: str, message: str = "", problems: list | None = None) -> None:
         seconds = time.perf_counter() - self._start.pop(name, time.perf_counter())
-        self.report.tasks.append(TaskReport(name, status, seconds, message))
+        self.report.tasks.append(TaskReport(name, status, seconds, message, problems or []))
         word = "built " if status == "run" else "FAILED"
         self.say(f"{word} {name} ({seconds:.2f} s)")
         if message:
@@ -203,7 +241,9 @@ def run_tasks(
 
     stream = stream or sys.stderr
     paths.out_root(project).mkdir(parents=True, exist_ok=True)
-    reporter = Reporter(stream, len(tasks))
+    records = Records(project)
+    rerun_unrecorded(project, [(t.job.spec, t.name, Path(t.job.receipt)) for t in tasks], records)
+    reporter = Reporter(stream, len(tasks), tasks, records)
     _drop_damaged_state(project, reporter)
     if tasks and jobs > 1:
         _workers_die_with_the_build()
@@ -233,7 +273,9 @@ def remove_unplanned(project: Path, spec_names: list[str], tasks: list[PlannedTa
     """What tasks no longer planned wrote (a renamed output, a stage a recipe dropped) would stay
     as outdated files: delete the files their receipts list, then the receipts, then empty folders."""
     planned = {Path(t.job.receipt) for t in tasks}
+    records = Records(project)
     for name in spec_names:
+        records.keep_only(name, {t.name for t in tasks if t.job.spec == name})
         folder = paths.spec_dir(project, name) / ".build" / receipts.FOLDER
         if folder.is_symlink() or not folder.is_dir():
             continue

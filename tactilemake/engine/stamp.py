@@ -75,15 +75,20 @@ def _read(path: Path) -> object:
         return None
 
 
-def still_built(project: Path, specs: list[Path]) -> list[str] | None:
-    """Task names of the last successful build of ``specs`` if nothing changed since; else None."""
+#: A remark the last build's tasks made: (task, level, spec file, text); see engine.report.Remark.
+Said = tuple[str, str, str, str]
+
+
+def still_built(project: Path, specs: list[Path]) -> tuple[list[str], list[Said]] | None:
+    """Task names of the last successful build of ``specs``, and what its tasks said, if nothing
+    changed since; else None."""
     try:
         return _still_built(project, specs)
     except (KeyError, TypeError, AttributeError, ValueError):  # a record of another shape
         return None
 
 
-def _still_built(project: Path, specs: list[Path]) -> list[str] | None:
+def _still_built(project: Path, specs: list[Path]) -> tuple[list[str], list[Said]] | None:
     record = _read(_path(project))
     if not isinstance(record, dict) or not isinstance(record.get(_key(specs)), dict):
         return None
@@ -96,8 +101,12 @@ def _still_built(project: Path, specs: list[Path]) -> list[str] | None:
     wrote = entry["wrote"]
     if not isinstance(wrote, dict) or any(_signature(p, digest=False) != sig for p, sig in wrote.items()):
         return None
-    tasks = entry["tasks"]
-    return tasks if isinstance(tasks, list) and all(isinstance(t, str) for t in tasks) else None
+    tasks, said = entry["tasks"], entry["said"]
+    if not isinstance(tasks, list) or not all(isinstance(t, str) for t in tasks):
+        return None
+    if not all(isinstance(r, list) and len(r) == 4 and all(isinstance(x, str) for x in r) for r in said):
+        return None
+    return tasks, [(r[0], r[1], r[2], r[3]) for r in said]
 
 
 def snapshot(project: Path, specs: list[Path], read: list[str]) -> dict[str, list[int | str] | None]:
@@ -114,11 +123,13 @@ def record(
     after: list[str],
     wrote: list[str],
     tasks: list[str],
+    said: list[Said] | None = None,
 ) -> None:
     """Remember a complete, successful build of ``specs``.
 
     ``before`` is the :func:`snapshot` taken before the build; ``after`` are files (doit's
-    state) whose signature is taken now.
+    state) whose signature is taken now; ``said`` is what the tasks said, for a no-op build to
+    say again.
     """
     from tactilemake.core.files import write_text
 
@@ -132,6 +143,7 @@ def record(
         "read": {**before, **{p: _signature(p) for p in after}},
         "wrote": {p: _signature(p, digest=False) for p in sorted(wrote)},
         "tasks": tasks,
+        "said": [list(r) for r in said or ()],
     }
     write_text(path, json.dumps(stamps, indent=0, sort_keys=True))
 

@@ -8,13 +8,14 @@ import io
 PDF_DATE = "2000-01-01T00:00:00Z"
 
 
-def pages_pdf(pages_svg: list[str], *, title: str = "", subject: str = "") -> bytes:
+def pages_pdf(pages_svg: list[str], *, title: str = "", author: str = "", subject: str = "") -> bytes:
     """One PDF with a page per SVG, each at the SVG's own size; the same pages give the same bytes.
 
     Every page is drawn by CairoSVG into one shared cairo PDF surface (so fonts are embedded once)
     rather than merged from single-page PDFs. cairo stamps the current time as /CreationDate unless
     told otherwise, so the date is fixed to PDF_DATE; PDF 1.4 keeps every object in plain view
-    (no object streams) for old RIPs and for tests.
+    (no object streams) for old RIPs and for tests. ``title``, ``author`` (the artist) and
+    ``subject`` go into the document information dictionary when given; Creator is tactilemake.
     """
     import cairocffi
     from cairosvg.parser import Tree
@@ -29,7 +30,9 @@ def pages_pdf(pages_svg: list[str], *, title: str = "", subject: str = "") -> by
     target.set_metadata(cairocffi.PDF_METADATA_CREATOR, "tactilemake")
     if title:
         target.set_metadata(cairocffi.PDF_METADATA_TITLE, title)
-    if subject:  # e.g. the spec name and the hash of the inputs
+    if author:
+        target.set_metadata(cairocffi.PDF_METADATA_AUTHOR, author)
+    if subject:  # e.g. the artwork, the spec name and the hash of the inputs
         target.set_metadata(cairocffi.PDF_METADATA_SUBJECT, subject)
 
     class _PageSurface(PDFSurface):  # type: ignore[misc]

@@ -38,7 +38,7 @@ def sheet_svg(
     title : str, optional
         Document title; ``"sheet <n>"`` when empty.
     metadata : mapping of str to str, optional
-        Extra attributes for the ``tm:build`` metadata element.
+        The artwork and the build (see :func:`tactilemake.io.svg.rdf_metadata`).
     cut_stroke_mm, engrave_stroke_mm : float, optional
         Stroke widths.
 
@@ -81,7 +81,10 @@ def sheet_dxf(drawing: SheetDrawing, *, metadata: Mapping[str, str] | None = Non
     drawing : SheetDrawing
         As for :func:`sheet_svg`.
     metadata : mapping of str to str, optional
-        Written as custom header properties ($CUSTOMPROPERTYTAG / $CUSTOMPROPERTY).
+        Written as custom drawing properties ($CUSTOMPROPERTYTAG / $CUSTOMPROPERTY in the
+        header; ezdxf: ``doc.header.custom_vars``; AutoCAD: DWGPROPS, Custom), in their order:
+        ``title``, ``artist`` and ``year`` of the artwork, then the build's keys. A line break
+        in a value becomes a space (a DXF value is one line).
 
     Returns
     -------
@@ -106,8 +109,8 @@ def sheet_dxf(drawing: SheetDrawing, *, metadata: Mapping[str, str] | None = Non
             doc.units = units.MM
             doc.header["$INSUNITS"] = units.MM
             doc.header["$MEASUREMENT"] = 1  # metric
-            for key, value in (metadata or {}).items():  # e.g. spec name and inputs hash
-                doc.header.custom_vars.append(key, value)
+            for key, value in (metadata or {}).items():  # the artwork, then the build
+                doc.header.custom_vars.append(key, " ".join(value.splitlines()))
             doc.layers.add(CUT_LAYER, color=CUT_ACI)
             doc.layers.add(ENGRAVE_LAYER, color=ENGRAVE_ACI)
             msp = doc.modelspace()

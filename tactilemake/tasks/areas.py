@@ -50,7 +50,6 @@ def run(ctx: TaskContext, params: Params) -> AreaMap:
 
     v = ctx.values
     drawing = _drawing(Path(ctx.job.files[0]), v)
-    scale, x0, y0 = drawing.to_pixels
     seeds = {name: drawing.seed_pixel(x, y) for name, (x, y) in v["seeds"].items()}
     px_mm2 = drawing.pixel_mm**2
     result = label_areas(
@@ -79,17 +78,7 @@ def run(ctx: TaskContext, params: Params) -> AreaMap:
             )
         )
     if result.unnamed:
-        # Seeds in the drawing's own units, ready to paste into the spec.
-        seeds_at = [
-            f"[{(c + 0.5) / scale + x0:.0f}, {(r + 0.5) / scale + y0:.0f}]" for _, r, c in result.unnamed
-        ]
-        more = f" and {len(seeds_at) - 5} more" if len(seeds_at) > 5 else ""
-        many = len(seeds_at) > 1
-        ctx.warn(
-            f"{len(seeds_at)} unnamed area{'s' * many} larger than merge_below_mm2 "
-            f"{'sit' if many else 'sits'} on layer 0, with seeds at {', '.join(seeds_at[:5])}{more}; "
-            "name them in 'areas' or close their borders (manifest.json lists them all)"
-        )
+        ctx.warn(_unnamed_warning(drawing, result.unnamed, set(v["seeds"]), Path(ctx.job.files[0])))
     return AreaMap(
         labels.astype(np.uint16 if n < 2**16 else np.int32),
         np.packbits(result.cut.ravel()),
@@ -97,6 +86,50 @@ def run(ctx: TaskContext, params: Params) -> AreaMap:
         drawing.pixel_mm,
         labels.shape,
     )
+
+
+def _unnamed_warning(drawing, unnamed: tuple[tuple[int, int, int], ...], names: set[str], path: Path) -> str:
+    """The warning about unnamed areas: one line per area, ready to paste under ``areas:``.
+
+    ``unnamed`` holds (label, row, col) of a pixel inside each area. Its seed is written in the
+    drawing's own units with the fewest decimals that still fall into that pixel.
+    """
+    lines = []
+    for label, r, c in unnamed:
+        name = f"unnamed_{label}"  # the manifest's unnamed-<label>, as an area name
+        while name in names:
+            name += "_"
+        x, y = _seed_in_pixel(drawing, r, c)
+        lines.append(f"  {name}: [{x}, {y}]")
+    many = len(unnamed) > 1
+    units = "user units" if path.suffix.lower() == ".svg" else "pixels"
+    return (
+        f"{len(unnamed)} unnamed area{'s' * many} larger than merge_below_mm2 {'sit' if many else 'sits'} "
+        f"on layer 0; name {'them' if many else 'it'} under 'areas' (seeds in the drawing's {units}) or "
+        f"close {'their' if many else 'its'} borders:\n" + "\n".join(lines)
+    )
+
+
+def _seed_in_pixel(drawing, r: int, c: int) -> tuple[str, str]:
+    """(x, y) as text: the shortest decimals nearest the pixel's centre that lie in pixel (r, c)."""
+    import math
+
+    scale, x0, y0 = drawing.to_pixels
+    cx, cy = (c + 0.5) / scale + x0, (r + 0.5) / scale + y0
+
+    def nearest(lo: float, hi: float, centre: float, digits: int) -> float | None:
+        step = 10.0**-digits
+        k_lo, k_hi = math.ceil(lo / step - 1e-9), math.ceil(hi / step - 1e-9) - 1
+        if k_lo > k_hi:
+            return None
+        return min(max(round(centre / step), k_lo), k_hi) * step
+
+    for digits in range(7):
+        x = nearest(c / scale + x0, (c + 1) / scale + x0, cx, digits)
+        y = nearest(r / scale + y0, (r + 1) / scale + y0, cy, digits)
+        if x is not None and y is not None and drawing.seed_pixel(x, y) == (r, c):
+            return f"{x:.{digits}f}", f"{y:.{digits}f}"
+    return f"{cx:.6f}", f"{cy:.6f}"
 
 
 def validate(spec: Any) -> list[InputProblem]:

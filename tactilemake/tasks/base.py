@@ -142,8 +142,12 @@ class TaskContext:
         return self.job.values
 
     def metadata(self) -> dict[str, str]:
-        """What every output file records about the build that made it."""
+        """What every output file records: the artwork (``title``, ``artist``, ``year`` of a
+        writer's :func:`identity_values`, left out when the spec gives none) and the build that
+        made it. The writers in ``io`` put the artwork where each format keeps it."""
+        work = self.job.values if isinstance(self.job.values, dict) else {}
         return {
+            **{k: str(work[k]) for k in ("title", "artist", "year") if work.get(k) is not None},
             "spec": self.job.spec,
             "task": self.job.task,
             "generator": f"tactilemake {__version__}",

@@ -52,10 +52,11 @@ def run(ctx: TaskContext, params: Params, layers: LayerSet) -> None:
             ) from None
         ctx.write_text(f"guide/layer-{level:02d}.svg", svg)
         svgs.append(svg)
-    subject = f"spec {ctx.job.spec}, inputs-sha256 {ctx.key}"
-    ctx.write_bytes(
-        "guide.pdf", pages_pdf(svgs, title=f"{ctx.values['title']}: assembly guide", subject=subject)
-    )
+    v = ctx.values
+    work = ", ".join(str(x) for x in (v["title"], v["artist"], v["year"]) if x is not None)
+    subject = f"assembly guide of {work}; spec {ctx.job.spec}, inputs-sha256 {ctx.key}"
+    title = f"{v['title']}: assembly guide"
+    ctx.write_bytes("guide.pdf", pages_pdf(svgs, title=title, author=v["artist"] or "", subject=subject))
 
 
 def _page(ctx: TaskContext, params: Params, layers: LayerSet, level: int, here: list[Piece], page_of) -> str:

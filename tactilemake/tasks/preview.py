@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import Annotated
 
 from tactilemake.core.artifacts import Relief
 from tactilemake.speclang.model import PositiveCount, StageParams, at_most
-from tactilemake.tasks.base import TaskContext
+from tactilemake.tasks.base import TaskContext, identity_values
 
 NAME = "preview"
 DOC = "height map preview PNG, one grey level per layer"
@@ -20,8 +20,7 @@ class Params(StageParams):
     preview_px: Annotated[PositiveCount, at_most(20000)] = 2000
 
 
-def values(spec: Any) -> dict[str, Any]:
-    return {"name": spec.model.name}
+values = identity_values
 
 
 def run(ctx: TaskContext, params: Params, relief: Relief) -> None:
@@ -39,9 +38,5 @@ def run(ctx: TaskContext, params: Params, relief: Relief) -> None:
         f = params.preview_px / longest
         size = (max(1, round(image.shape[1] * f)), max(1, round(image.shape[0] * f)))
         image = np.asarray(Image.fromarray(image).resize(size, Image.Resampling.NEAREST))
-    text = {
-        "Title": f"{ctx.job.spec} height map",
-        "Software": "tactilemake",
-        **{f"tactilemake:{k}": v for k, v in ctx.metadata().items()},
-    }
-    ctx.write_bytes("preview.png", png_bytes(image, text))
+    what = "height map of the layered depth diagram, one grey level per layer (lighter is nearer)"
+    ctx.write_bytes("preview.png", png_bytes(image, ctx.metadata(), description=what))

@@ -102,8 +102,12 @@ def test_planning_runs_nothing(project):
         ("  bg: [5, 5]", "  bg: {seed: [5, 5], min_layer: 1}", TASKS[1:]),
         ("  bg: [5, 5]", "  bg: [6, 5]", TASKS),
         ("pixel_mm: 0.5", "pixel_mm: 0.25", TASKS),
-        ("title: Test", "title: Other", ["t:sheets", "t:layer-svgs", "t:guide", "t:manifest"]),
-        ("title: Test", "title: Test\nartist: Anon", ["t:sheets", "t:layer-svgs", "t:guide", "t:manifest"]),
+        ("title: Test", "title: Other", ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest"]),
+        (
+            "title: Test",
+            "title: Test\nartist: Anon",
+            ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest"],
+        ),
         ("kind: layered-depth-diagram", "kind: layered-depth-diagram\n    layer_mm: 2", ["t:manifest"]),
         ("kind: layered-depth-diagram", "kind: layered-depth-diagram\n    preview_px: 99", ["t:preview"]),
         (

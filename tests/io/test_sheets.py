@@ -11,6 +11,7 @@ from shapely.geometry import Polygon
 from tactilemake.core.artifacts import Piece, place
 from tactilemake.core.strokefont import text_strokes
 from tactilemake.io.sheets import sheet_dxf, sheet_svg
+from tactilemake.io.svg import read_metadata
 from tactilemake.stages.cutorder import sheet_paths
 from tactilemake.stages.nesting import nest_pieces
 
@@ -85,8 +86,8 @@ def test_svg_is_the_sheet_at_true_scale_with_layers(nesting):
     # Engravings move with their piece: 2.1 comes first (its piece is cut before 1.1).
     first = place(ENGRAVINGS["2.1"][0], nesting.placement("2.1"))
     np.testing.assert_allclose(path_points(strokes[0]), first, atol=5e-4)
-    meta = root.find(f"{SVG}metadata")[0]
-    assert meta.get("spec") == "x.yaml" and meta.get("sheet") == "1" and meta.get("pieces") == "3"
+    meta = read_metadata(svg)
+    assert meta["spec"] == "x.yaml" and meta["sheet"] == "1" and meta["pieces"] == "3"
     assert root.find(f"{SVG}title").text == "sheet 0"
 
 
