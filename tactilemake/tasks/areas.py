@@ -124,12 +124,19 @@ def _seed_in_pixel(drawing, r: int, c: int) -> tuple[str, str]:
             return None
         return min(max(round(centre / step), k_lo), k_hi) * step
 
-    for digits in range(7):
-        x = nearest(c / scale + x0, (c + 1) / scale + x0, cx, digits)
-        y = nearest(r / scale + y0, (r + 1) / scale + y0, cy, digits)
-        if x is not None and y is not None and drawing.seed_pixel(x, y) == (r, c):
-            return f"{x:.{digits}f}", f"{y:.{digits}f}"
-    return f"{cx:.6f}", f"{cy:.6f}"
+    def shortest(lo: float, hi: float, centre: float, least: int) -> tuple[float, int]:
+        for digits in range(least, 7):
+            v = nearest(lo, hi, centre, digits)
+            if v is not None:
+                return v, digits
+        return centre, 6
+
+    for least in range(7):  # more digits if rounding took a value out of its pixel
+        x, dx = shortest(c / scale + x0, (c + 1) / scale + x0, cx, least)
+        y, dy = shortest(r / scale + y0, (r + 1) / scale + y0, cy, least)
+        if drawing.seed_pixel(x, y) == (r, c):
+            break
+    return f"{x:.{dx}f}", f"{y:.{dy}f}"
 
 
 def validate(spec: Any) -> list[InputProblem]:

@@ -46,7 +46,7 @@ def test_clean_deletes_only_what_the_build_wrote(cli, project):
     assert build(cli, project).code == 0
     mine = project.output / "sheets" / "my-notes.txt"
     mine.write_text("keep me")
-    result = cli("-C", str(project.root), "clean")
+    result = cli("-C", str(project.root), "clean", "specs/t.yaml")
     assert result.code == 0
     assert mine.read_text() == "keep me"
     assert "left 1 file that no build wrote: out/t/layered-depth-diagram/sheets/my-notes.txt" in result.out
