@@ -446,13 +446,123 @@ def test_graph(cli, project):
     assert not (project.root / "out").exists(), "graph must not build"
 
 
+def test_graph_of_a_task_shows_it_and_what_it_needs(cli, project):
+    result = cli("-C", str(project.root), "graph", "t:heights")
+    assert (result.code, result.out) == (
+        0,
+        "t:areas  <- -\n"
+        "    out/t/.build/areas/labels.npy\n"
+        "    out/t/.build/areas/cut_bits.npy\n"
+        "    out/t/.build/areas/areas.json\n"
+        "t:heights  <- t:areas\n"
+        "    out/t/.build/heights/heights.json\n",
+    )
+
+
+def test_build_of_a_task_builds_it_and_what_it_needs_only(cli, built):
+    root = str(built.root)
+    built.edit('"box >2 bg"', '"box >3 bg"')
+    result = cli("-C", root, "build", "--json", "t:nest")
+    assert result.code == 0
+    assert result.statuses() == {
+        "t:areas": "up-to-date",
+        "t:heights": "run",
+        "t:relief": "run",
+        "t:layers": "run",
+        "t:nest": "run",
+    }
+    assert built.manifest()["heights"] == {"bg": 0, "right": 1, "box": 2}, "the manifest waits"
+    # A later full build brings the rest up to date; the files of other tasks were kept meanwhile.
+    assert cli("-C", root, "build", "--json").statuses() == {
+        **dict.fromkeys(TASKS[:5], "up-to-date"),
+        **dict.fromkeys(TASKS[5:], "run"),
+    }
+    assert built.manifest()["heights"] == {"bg": 0, "right": 1, "box": 3}
+
+
+def test_a_stage_name_names_its_variants_too(cli, project):
+    second = "  - kind: layered-depth-diagram\n    name: thick\n    layer_mm: 2\n"
+    project.edit("  - kind: layered-depth-diagram\n", "  - kind: layered-depth-diagram\n" + second)
+    lines = cli("-C", str(project.root), "graph", "t:manifest").out.splitlines()
+    assert [line.split("  <- ")[0] for line in lines if not line.startswith(" ")] == [
+        "t:areas",
+        "t:heights",
+        "t:relief",
+        "t:layers",
+        "t:nest",
+        "t:manifest",
+        "t:manifest@thick",
+    ]
+
+
+@pytest.mark.parametrize("command", ["build", "graph"])
+def test_an_unknown_task_lists_the_known_ones(cli, project, command):
+    result = cli("-C", str(project.root), command, "t:nset")
+    assert (result.code, result.out) == (1, "")
+    assert result.err == f"t:nset: no such task (did you mean 't:nest'?); the tasks are: {', '.join(TASKS)}\n"
+    result = cli("-C", str(project.root), command, "madonna:nest")
+    assert result.err == f"madonna:nest: no such task; the tasks are: {', '.join(TASKS)}\n"
+    assert not (project.root / "out").exists()
+
+
+def test_a_folder_that_looks_like_a_task_name_is_a_folder_of_specs(cli, project):
+    (project.root / "t:areas").mkdir()
+    (project.root / "t:areas" / "u.yaml").write_text(
+        project.spec.read_text().replace("edges.png", "../specs/edges.png")
+    )
+    assert cli("-C", str(project.root), "validate", "t:areas").out == "1 spec valid\n"
+    lines = cli("-C", str(project.root), "graph", "t:areas").out.splitlines()
+    assert [line.split("  <- ")[0] for line in lines if not line.startswith(" ")] == [
+        name.replace("t:", "u:") for name in TASKS
+    ]
+
+
 def test_clean_removes_what_was_built_and_the_next_build_redoes_it(cli, built):
     root = str(built.root)
-    result = cli("-C", root, "clean")
+    result = cli("-C", root, "clean", "--all")
     assert (result.code, result.out) == (0, "removed out/t/\n")
     assert not (built.root / "out" / "t").exists()
-    assert cli("-C", root, "clean").out == ""
+    assert cli("-C", root, "clean", "--all").out == ""
     assert cli("-C", root, "build", "--json").statuses() == dict.fromkeys(TASKS, "run")
+
+
+def test_clean_of_named_specs_needs_no_all(cli, built):
+    result = cli("-C", str(built.root), "clean", "specs/t.yaml")
+    assert (result.code, result.out) == (0, "removed out/t/\n")
+
+
+def test_clean_without_a_spec_refuses_without_a_terminal(cli, built):
+    result = cli("-C", str(built.root), "clean")
+    assert (result.code, result.out) == (1, "")
+    assert result.err == (
+        "clean without a spec deletes what every spec in specs/ built; pass --all to do so, or name the "
+        "specs to clean (tactilemake clean specs/madonna.yaml)\n"
+    )
+    assert (built.output / "manifest.json").exists()
+
+
+def test_clean_all_and_a_spec_is_a_mistake(cli, built):
+    result = cli("-C", str(built.root), "clean", "--all", "specs/t.yaml")
+    assert (result.code, result.err) == (1, "clean: give either --all or spec files and folders, not both\n")
+
+
+@pytest.mark.parametrize(
+    ("answer", "deleted"), [("y\n", True), ("yes\n", True), ("\n", False), ("n\n", False)]
+)
+def test_clean_without_a_spec_asks_at_a_terminal(cli, built, monkeypatch, answer, deleted):
+    import io
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    monkeypatch.setattr("sys.stdin", Terminal(answer))
+    result = cli("-C", str(built.root), "clean")
+    question = "delete everything built for every spec in specs/ (out/t/)? [y/N] "
+    assert (result.code, result.out) == (
+        (0, question + "removed out/t/\n") if deleted else (1, question + "nothing deleted\n")
+    )
+    assert (built.output / "manifest.json").exists() != deleted
 
 
 def test_ctrl_c_exits_130(cli, project, monkeypatch):
