@@ -72,10 +72,8 @@ depth:
   #   "a >2 b"  a at least 2 layers above b
   #   "a <1 b"  a exactly/at most 1 layer below b (pull-up, e.g. eyes below face)
   #   "a = b"   same height
-  # resulting heights: sky 0; far hills, lake, clouds 1; near hills, stream, town, trunks 2;
-  # meadow, bank, crowns, veil 3; dress, cloak, hair, neck, foot, flowers, rock 4; lap, face,
-  # cross 5; children 6-7 (Christ's far leg 5); Mary's arms 6, right hand 7, left hand 8 (9 layers)
-  # background: sky 0, far hills 1, near hills 2, meadow 3
+  # the layer each area is solved to: "heights" in out/madonna/layered-depth-diagram/manifest.json
+  # background: sky at the bottom, then the far hills, the near hills and the meadow
   - cloud_left > sky
   - cloud_right = cloud_left
   - hills_far_left > sky

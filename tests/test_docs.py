@@ -25,3 +25,19 @@ def test_the_complete_example_in_spec_md_is_valid(tmp_path):
     assert spec.name == "madonna"
     assert spec.outputs[0].params["manifest"].layer_mm == 1.5
     assert spec.model.areas["stream"].bend.planar is True
+
+
+def test_the_example_spec_states_no_height_in_its_comments():
+    """Heights written in comments went stale as the relations changed (bank 3 vs 4): the
+    solved layers are in the manifest, and a comment naming an area never gives one."""
+    import yaml
+
+    path = ROOT / "specs" / "madonna.yaml"
+    names = yaml.safe_load(path.read_text(encoding="utf-8"))["areas"]
+    comments = [
+        line.split("#", 1)[1] for line in path.read_text(encoding="utf-8").splitlines() if "#" in line
+    ]
+    stated = [c for c in comments for n in names if re.search(rf"\b{n}\b[^#]*?\s\d+\b", c)]
+    assert stated == []
+    # The words that the stale comments used for groups of areas, followed by a number.
+    assert not [c for c in comments if re.search(r"\b(hills|trunks|crowns|flowers|children|arms)\s+\d", c)]
