@@ -69,7 +69,7 @@ class Reporter:
         self._done(task.name, "run")
         job = self.jobs.get(task.name)
         said = [Remark.parse(task.name, job.spec_file if job else "", line) for line in self._said(task)]
-        self._repeat(said)
+        self._tell(said)
         if job is not None and self.records is not None:
             try:
                 self.records.put(job.spec, task.name, Path(job.receipt), [(r.level, r.text) for r in said])
@@ -96,10 +96,10 @@ class Reporter:
         if job is not None and self.records is not None:
             # Warnings again, for every CI log; a note is said once, by the run that made it.
             said = self.records.get(job.spec, task.name, Path(job.receipt)) or []
-            self._repeat([Remark(task.name, lv, job.spec_file, text) for lv, text in said if lv == "warning"])
+            self._tell([Remark(task.name, lv, job.spec_file, text) for lv, text in said if lv == "warning"])
         self._advance()
 
-    def _repeat(self, said: list[Remark]) -> None:
+    def _tell(self, said: list[Remark]) -> None:
         for remark in said:
             self.report.remarks.append(remark)
             self.say(remark.line())
