@@ -48,6 +48,19 @@ TASKS = [
     "t:preview",
     "t:manifest",
 ]
+#: What a build of the tiny project warns about. Every build says it, the tasks up to date or not.
+WARNINGS = [
+    "warning: specs/t.yaml: 2 pieces too small for an engraved number on either face: 1.2, 2.1; "
+    "the sheet files and the guide's sheet maps name them by position"
+]
+#: What a build of the tiny project notes. Only a build that runs the task says it.
+NOTES = [
+    "note: specs/t.yaml: 1 of 4 pieces carry their number on the face that is glued down, because "
+    "nothing above would hide it on top: 1.1; they are cut mirrored, turn them over before gluing "
+    "(the guide says so)"
+]
+#: All that a build of the tiny project prints when every task is up to date.
+UP_TO_DATE = "".join(f"{w}\n" for w in WARNINGS) + f"built 0, up to date {len(TASKS)}, failed 0\n"
 #: The tasks among TASKS that write an output's files (the rest fill the shared build cache).
 WRITERS = ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest"]
 
@@ -186,7 +199,7 @@ def built(tiny_build, capsys) -> Project:
     project = restore_build(tiny_build)
     capsys.readouterr()
     assert main(["-C", str(project.root), "build"]) == 0
-    assert capsys.readouterr().out == f"built 0, up to date {len(TASKS)}, failed 0\n"
+    assert capsys.readouterr().out == UP_TO_DATE
     return project
 
 

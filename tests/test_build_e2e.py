@@ -12,7 +12,17 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import HEIGHTS, TASKS, WRITERS, Project, make_project, tiny_edges, tree_bytes, write_edges
+from conftest import (
+    HEIGHTS,
+    TASKS,
+    UP_TO_DATE,
+    WRITERS,
+    Project,
+    make_project,
+    tiny_edges,
+    tree_bytes,
+    write_edges,
+)
 
 SVG = "{http://www.w3.org/2000/svg}"
 LDD = "layered-depth-diagram"
@@ -140,7 +150,7 @@ def test_unnamed_area_stays_on_layer_0_and_specks_merge(cli, tmp_path):
 
 def test_second_build_is_a_no_op(cli, project):
     build(cli, project)
-    assert build(cli, project).out == f"built 0, up to date {len(TASKS)}, failed 0\n"
+    assert build(cli, project).out == UP_TO_DATE
 
 
 def test_json_report(cli, project):
@@ -240,7 +250,7 @@ def test_a_damaged_state_file_means_a_full_rebuild(cli, built):
         == "out/.tactilemake-state.json was damaged (an interrupted build?); rebuilding all"
     )
     assert result.out.splitlines()[-1] == f"built {len(TASKS)}, up to date 0, failed 0"
-    assert build(cli, built).out == f"built 0, up to date {len(TASKS)}, failed 0\n"
+    assert build(cli, built).out == UP_TO_DATE
 
 
 def test_two_outputs_share_the_upstream_stages(cli, project):

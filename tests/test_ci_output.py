@@ -8,18 +8,18 @@ import json
 from pathlib import Path
 
 import pytest
-from conftest import SPEC, TASKS, Project, make_project, tiny_edges
+from conftest import NOTES, SPEC, TASKS, UP_TO_DATE, WARNINGS, Project, make_project, tiny_edges
 
 from tactilemake import cli as cli_module
 from tactilemake.core.errors import StageError
 
 KEYS = ["ok", "summary", "tasks", "warnings", "notes", "errors"]
 NOT_RUN = "not run: an upstream task failed"
-#: The note the tiny project's layers task gives (said once, by the run that makes it).
-NOTE = (
-    "3 of 4 pieces get no engraved number, because no layer above would hide it from the visitor's "
-    "fingers: 1.1, 1.2, 2.1; the assembly guide shows where each goes"
-)
+#: What the tiny project's layers task says: a note (said once, by the run that makes it) and a
+#: warning (said by every build), without their "note: specs/t.yaml: " prefixes.
+NOTE = NOTES[0].removeprefix("note: specs/t.yaml: ")
+SMALL = WARNINGS[0].removeprefix("warning: specs/t.yaml: ")
+LAYERS_WARNING = {"task": "t:layers", "file": "specs/t.yaml", "message": SMALL}
 #: The warning about the unnamed box of :func:`unnamed_project`, as the areas task gives it.
 UNNAMED = (
     "1 unnamed area larger than merge_below_mm2 sits on layer 0; name it under 'areas' (seeds in the "
@@ -140,6 +140,7 @@ def test_a_failing_task(cli, project, monkeypatch):
     assert by_name["t:sheets"]["message"] == NOT_RUN
     assert sorted(by_name["t:layers"]) == ["name", "seconds", "status"]  # only failures carry a message
     assert report["notes"] == [{"task": "t:layers", "file": "specs/t.yaml", "message": NOTE}]
+    assert report["warnings"] == [LAYERS_WARNING]
     assert report["summary"] == "built 4, up to date 0, failed 6"
 
 
@@ -211,37 +212,37 @@ def test_warnings_are_repeated_on_up_to_date_builds(cli, tmp_path):
     first = cli("-C", root, "build")
     assert first.code == 0
     said = [line for line in first.out.splitlines() if not line.startswith("built")]
-    assert said == [*f"warning: specs/t.yaml: {UNNAMED}".splitlines(), f"note: specs/t.yaml: {NOTE}"]
-    warning = {"task": "t:areas", "file": "specs/t.yaml", "message": UNNAMED}
+    assert said == [*f"warning: specs/t.yaml: {UNNAMED}".splitlines(), *NOTES, *WARNINGS]
+    warnings = [{"task": "t:areas", "file": "specs/t.yaml", "message": UNNAMED}, LAYERS_WARNING]
     # The no-op build (answered from out/.tactilemake-noop.json) says the warning again ...
     result, report = build_json(cli, project)
     assert {t["status"] for t in report["tasks"]} == {"up-to-date"}
-    assert (report["warnings"], report["notes"]) == ([warning], [])
-    assert result.err == f"warning: specs/t.yaml: {UNNAMED}\nbuilt 0, up to date {len(TASKS)}, failed 0\n"
-    assert cli("-C", root, "build").out == (
-        f"warning: specs/t.yaml: {UNNAMED}\nbuilt 0, up to date {len(TASKS)}, failed 0\n"
-    )
+    assert (report["warnings"], report["notes"]) == (warnings, [])
+    assert result.err == f"warning: specs/t.yaml: {UNNAMED}\n{UP_TO_DATE}"
+    assert cli("-C", root, "build").out == f"warning: specs/t.yaml: {UNNAMED}\n{UP_TO_DATE}"
     # ... and so does a build that goes through doit's checks, every task up to date.
     (project.root / "out" / ".tactilemake-noop.json").unlink()
     result, report = build_json(cli, project)
     assert {t["status"] for t in report["tasks"]} == {"up-to-date"}
-    assert (report["warnings"], report["notes"]) == ([warning], [])
+    assert (report["warnings"], report["notes"]) == (warnings, [])
     # A build that reruns a later task only still says what the areas task said.
     project.edit('"box >2 bg"', '"box >3 bg"')
     result, report = build_json(cli, project)
     assert [t["name"] for t in report["tasks"] if t["status"] == "run"] == TASKS[1:]
-    assert report["warnings"] == [warning]
+    assert report["warnings"][0] == warnings[0]
+    assert [w["task"] for w in report["warnings"]] == ["t:areas", "t:layers"]  # 3 layers now
 
 
 def test_naming_the_area_silences_the_warning(cli, tmp_path):
     project = unnamed_project(tmp_path / "p")
     _, report = build_json(cli, project)
-    assert len(report["warnings"]) == 1
+    assert [w["task"] for w in report["warnings"]] == ["t:areas", "t:layers"]
     project.edit("  box: [15, 15]\n", "  box: [15, 15]\n  unnamed_4: [44, 29]\n")
     _, report = build_json(cli, project)
-    assert report["warnings"] == []
+    assert [w["task"] for w in report["warnings"]] == ["t:layers"]
     _, report = build_json(cli, project)
-    assert report["warnings"] == [] and {t["status"] for t in report["tasks"]} == {"up-to-date"}
+    assert [w["task"] for w in report["warnings"]] == ["t:layers"]
+    assert {t["status"] for t in report["tasks"]} == {"up-to-date"}
 
 
 def test_a_lost_remarks_record_reruns_its_task_to_say_it_again(cli, tmp_path):
@@ -252,13 +253,13 @@ def test_a_lost_remarks_record_reruns_its_task_to_say_it_again(cli, tmp_path):
     data = json.loads(record.read_text())
     assert sorted(data) == sorted(TASKS)
     assert data["t:areas"]["remarks"] == [["warning", UNNAMED]]
-    assert data["t:layers"]["remarks"] == [["note", NOTE]]
+    assert data["t:layers"]["remarks"] == [["note", NOTE], ["warning", SMALL]]
     del data["t:areas"]
     record.write_text(json.dumps(data))
     (project.root / "out" / ".tactilemake-noop.json").unlink()
     _, report = build_json(cli, project)
     assert [t["name"] for t in report["tasks"] if t["status"] == "run"] == ["t:areas"]
-    assert [w["message"] for w in report["warnings"]] == [UNNAMED]
+    assert [w["message"] for w in report["warnings"]] == [UNNAMED, SMALL]
     assert json.loads(record.read_text())["t:areas"]["remarks"] == [["warning", UNNAMED]]
 
 
@@ -360,7 +361,7 @@ def test_seeds_of_an_svg_are_in_its_user_units_and_paste_into_the_spec(cli, tmp_
     project.edit("  box: [7, 7]\n", "  box: [7, 7]\n" + warning[1] + "\n")
     assert cli("-C", str(project.root), "validate").out == "1 spec valid\n"
     _, report = build_json(cli, project)
-    assert report["ok"] and report["warnings"] == []
+    assert report["ok"] and not [w for w in report["warnings"] if w["task"] == "t:areas"]
     areas = json.loads((project.output / "manifest.json").read_text())["heights"]
     assert areas["unnamed_4"] == 0
 
@@ -376,4 +377,4 @@ def test_a_pasted_name_never_takes_a_name_the_spec_uses(cli, tmp_path):
 @pytest.mark.parametrize("command", ["validate", "build"])
 def test_no_unnamed_area_no_warning(cli, project, command):
     result = cli("-C", str(project.root), command)
-    assert "warning" not in result.out + result.err
+    assert "unnamed" not in result.out + result.err

@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 import pytest
-from conftest import TASKS, make_project, tree_bytes
+from conftest import UP_TO_DATE, make_project, tree_bytes
 
 pytestmark = pytest.mark.slow
 
@@ -76,7 +76,7 @@ def test_a_build_killed_part_way_then_reverted_equals_a_clean_build(cli, referen
     assert result.code == 0, result.err
     assert outputs(root) == outputs(reference.root)
     again = cli("-C", str(root), "build")
-    assert again.out == f"built 0, up to date {len(TASKS)}, failed 0\n"
+    assert again.out == UP_TO_DATE
     assert not list((root / "out").rglob("*.tmp"))
 
 
