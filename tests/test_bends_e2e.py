@@ -201,7 +201,13 @@ def test_dxf_is_readable_with_cut_and_engrave_layers(built):
 
 def test_second_build_is_a_no_op(built, cli):
     result = cli("-C", str(built.root), "build")
-    assert (result.code, result.out) == (0, f"built 0, up to date {len(TASKS)}, failed 0\n")
+    # Nothing runs; the warning the layers task gave is said again, as by every build.
+    assert (result.code, result.out) == (
+        0,
+        "warning: specs/t.yaml: 2 pieces too small for an engraved number on either face: 0.2, 1.2; "
+        "the sheet files and the guide's sheet maps name them by position\n"
+        f"built 0, up to date {len(TASKS)}, failed 0\n",
+    )
 
 
 def test_two_clean_builds_are_byte_identical(built, cli, tmp_path):
