@@ -16,6 +16,7 @@ from conftest import (
     HEIGHTS,
     TASKS,
     UP_TO_DATE,
+    WARNINGS,
     WRITERS,
     Project,
     make_project,
@@ -158,7 +159,11 @@ def test_json_report(cli, project):
     report = json.loads(result.out)
     assert list(report) == ["ok", "summary", "tasks", "warnings", "notes", "errors"]
     assert (report["ok"], report["summary"]) == (True, f"built {len(TASKS)}, up to date 0, failed 0")
-    assert (report["warnings"], report["errors"]) == ([], [])
+    assert report["errors"] == []
+    assert report["warnings"] == [
+        {"task": "t:layers", "file": "specs/t.yaml", "message": w.removeprefix("warning: specs/t.yaml: ")}
+        for w in WARNINGS
+    ]
     assert [list(t) for t in report["tasks"]] == [["name", "status", "seconds"]] * len(TASKS)
     assert [t["name"] for t in report["tasks"]] == TASKS
     assert {t["status"] for t in report["tasks"]} == {"run"}
