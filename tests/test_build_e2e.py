@@ -12,7 +12,18 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import HEIGHTS, TASKS, WRITERS, Project, make_project, tiny_edges, tree_bytes, write_edges
+from conftest import (
+    HEIGHTS,
+    TASKS,
+    UP_TO_DATE,
+    WARNINGS,
+    WRITERS,
+    Project,
+    make_project,
+    tiny_edges,
+    tree_bytes,
+    write_edges,
+)
 
 SVG = "{http://www.w3.org/2000/svg}"
 LDD = "layered-depth-diagram"
@@ -140,13 +151,19 @@ def test_unnamed_area_stays_on_layer_0_and_specks_merge(cli, tmp_path):
 
 def test_second_build_is_a_no_op(cli, project):
     build(cli, project)
-    assert build(cli, project).out == f"built 0, up to date {len(TASKS)}, failed 0\n"
+    assert build(cli, project).out == UP_TO_DATE
 
 
 def test_json_report(cli, project):
     result = build(cli, project, "--json")
     report = json.loads(result.out)
-    assert list(report) == ["tasks"]
+    assert list(report) == ["ok", "summary", "tasks", "warnings", "notes", "errors"]
+    assert (report["ok"], report["summary"]) == (True, f"built {len(TASKS)}, up to date 0, failed 0")
+    assert report["errors"] == []
+    assert report["warnings"] == [
+        {"task": "t:layers", "file": "specs/t.yaml", "message": w.removeprefix("warning: specs/t.yaml: ")}
+        for w in WARNINGS
+    ]
     assert [list(t) for t in report["tasks"]] == [["name", "status", "seconds"]] * len(TASKS)
     assert [t["name"] for t in report["tasks"]] == TASKS
     assert {t["status"] for t in report["tasks"]} == {"run"}
@@ -158,7 +175,7 @@ def test_json_report(cli, project):
 
 def test_clean_builds_are_byte_identical(cli, built, tmp_path):
     first = tree_bytes(built.root / "out" / "t")
-    assert cli("-C", str(built.root), "clean").code == 0
+    assert cli("-C", str(built.root), "clean", "--all").code == 0
     build(cli, built)
     assert tree_bytes(built.root / "out" / "t") == first
     # The same project built elsewhere gives the same bytes too (no absolute paths inside).
@@ -202,7 +219,7 @@ def test_rewriting_the_same_edge_image_changes_nothing(cli, built):
 
 def test_editing_the_title_rewrites_only_files_that_show_it(cli, built):
     built.edit("title: Test", "title: Madonna")
-    assert ran(cli, built) == ["t:sheets", "t:layer-svgs", "t:guide", "t:manifest"]
+    assert ran(cli, built) == ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest"]
     assert built.manifest()["title"] == "Madonna"
 
 
@@ -241,7 +258,7 @@ def test_a_damaged_state_file_means_a_full_rebuild(cli, built):
         == "out/.tactilemake-state.json was damaged (an interrupted build?); rebuilding all"
     )
     assert result.out.splitlines()[-1] == f"built {len(TASKS)}, up to date 0, failed 0"
-    assert build(cli, built).out == f"built 0, up to date {len(TASKS)}, failed 0\n"
+    assert build(cli, built).out == UP_TO_DATE
 
 
 def test_two_outputs_share_the_upstream_stages(cli, project):
