@@ -491,6 +491,8 @@ def test_a_stage_name_names_its_variants_too(cli, project):
         "t:layers",
         "t:nest",
         "t:manifest",
+        "t:layers@thick",  # the thicker sheet's wider smallest feature
+        "t:nest@thick",
         "t:manifest@thick",
     ]
 

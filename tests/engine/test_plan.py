@@ -108,7 +108,12 @@ def test_planning_runs_nothing(project):
             "title: Test\nartist: Anon",
             ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest"],
         ),
-        ("kind: layered-depth-diagram", "kind: layered-depth-diagram\n    layer_mm: 2", ["t:manifest"]),
+        (
+            # The sheet thickness sets the layers stage's default smallest feature too.
+            "kind: layered-depth-diagram",
+            "kind: layered-depth-diagram\n    layer_mm: 2",
+            ["t:layers", "t:nest", "t:sheets", "t:layer-svgs", "t:guide", "t:manifest"],
+        ),
         ("kind: layered-depth-diagram", "kind: layered-depth-diagram\n    preview_px: 99", ["t:preview"]),
         (
             "kind: layered-depth-diagram",
@@ -172,9 +177,15 @@ def test_moving_the_project_keeps_every_key(project, tmp_path):
 def test_two_outputs_share_the_stages_they_agree_on(project):
     project.edit("  - kind: layered-depth-diagram\n", TWO_OUTPUTS)
     tasks = plan(project)
-    assert [t.name for t in tasks] == [*TASKS, *(f"{w}@thick" for w in WRITERS)]
+    # The thick output's layers differ (its smallest feature is wider): its own layers and nest.
+    assert [t.name for t in tasks] == [
+        *TASKS,
+        "t:layers@thick",
+        "t:nest@thick",
+        *(f"{w}@thick" for w in WRITERS),
+    ]
     by_name = {t.name: t for t in tasks}
-    assert by_name["t:manifest@thick"].upstream == ("t:layers", "t:heights", "t:nest")
+    assert by_name["t:manifest@thick"].upstream == ("t:layers@thick", "t:heights", "t:nest@thick")
     assert by_name["t:manifest"].job.params.layer_mm == 1.0
     assert by_name["t:manifest@thick"].job.params.layer_mm == 2.0
     root = project.root.resolve()
