@@ -1,15 +1,19 @@
-"""Assembly guide for a layered depth diagram: one printable page per layer, as SVG.
+"""Assembly guide for a layered depth diagram: printable pages per layer, as SVG.
 
-The workshop glues the cut pieces layer by layer (Reichinger et al. 2011, sec. 4.5). Each page shows
-the layer below in grey, this layer's pieces by kind (main, support, bent sheet) with their ids, and
-the numbered order to glue them in: supports before the bent sheet that rests on them. The layout
-is worked out in :mod:`tactilemake.io.guide_layout`; the pages become one PDF in :mod:`tactilemake.io.pdf`.
-Piece and page coordinates are millimetres with y pointing down, as in the cutting SVGs.
+The workshop glues the cut pieces layer by layer (Reichinger et al. 2011, sec. 4.5). A layer's
+page shows the layer below in grey, this layer's pieces by kind (main, support, bent sheet) with
+their ids, where each bent sheet rises (its raised part, bend line and slits), and the numbered
+order to glue them in: supports before the bent sheet that rests on them. A list too long for
+one page continues on the next. The layout is worked out in :mod:`tactilemake.io.guide_layout`;
+sheet maps and 1:1 templates are in :mod:`tactilemake.io.guide_sheets`; the pages become one
+PDF in :mod:`tactilemake.io.pdf`. Piece and page coordinates are millimetres with y pointing
+down, as in the cutting SVGs.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING
 from xml.sax.saxutils import escape
 
 import numpy as np
@@ -22,23 +26,31 @@ from tactilemake.io.guide_layout import (
     LAYER_MM,
     LINE_MM,
     MARGIN_MM,
+    NOTE,
     NUMBER_MM,
     SUBTITLE_MM,
     TEXT_MM,
     TITLE_MM,
+    Note,
     PageLabel,
     Row,
     check_order,
     check_pieces,
+    heading_row,
     label_box,
-    layout,
+    note_row,
+    paginate,
     panel_rows,
     place_labels,
     polygon,
     shorten,
+    stack_notes,
     text_width,
 )
-from tactilemake.io.svg import ring_d, svg_document
+from tactilemake.io.svg import polyline_d, ring_d, svg_document
+
+if TYPE_CHECKING:
+    from shapely.geometry.base import BaseGeometry
 
 INK = "#1a1a1a"
 MUTED = "#5c5c5c"
@@ -48,15 +60,33 @@ STYLES = {
     "main": ("#cfe2f3", 1.0, "#2f5f8a", 0.35, None),
     "support": ("url(#tm-hatch)", 1.0, "#b35f00", 0.35, None),
     "bent": ("#a8dbb8", 0.6, "#1e7a46", 0.5, "2.4 1.2"),
+    "raised": ("#1e7a46", 0.3, "none", 0.0, None),
 }
+FLIP = "#b0127a"  # the frame of a flip-before-gluing id, and its legend swatch
+SLIT = "#c0392b"
+BENDLINE = ("#0f4d2b", 0.6, "3 1 0.8 1")  # stroke, width mm, dasharray: dash-dot
+BENDLINE_ATTRS = (
+    f'fill="none" stroke="{BENDLINE[0]}" stroke-width="{BENDLINE[1]}" stroke-dasharray="{BENDLINE[2]}" '
+    'stroke-linecap="round"'
+)
+# cairosvg renders patterns at one pixel per millimetre: a solid translucent fill stays sharp.
+RAISED = 'fill="#1e7a46" fill-opacity="0.3" fill-rule="evenodd"'
+DEFS = (
+    "<defs>"
+    '<pattern id="tm-hatch" patternUnits="userSpaceOnUse" width="1.8" height="1.8" '
+    'patternTransform="rotate(45)">'
+    '<rect width="1.8" height="1.8" fill="#fdebd3"/>'
+    '<path d="M0,0 L0,1.8" stroke="#e08a2e" stroke-width="0.6"/>'
+    "</pattern></defs>"
+)
 
 
-def _f(v: float) -> str:
+def num(v: float) -> str:
     s = f"{v:.2f}".rstrip("0").rstrip(".")
     return "0" if s in ("-0", "") else s
 
 
-def _text(
+def text_svg(
     x: float,
     y: float,
     text: str,
@@ -69,28 +99,40 @@ def _text(
     weight = ' font-weight="bold"' if bold else ""
     middle = f' text-anchor="{anchor}"' if anchor != "start" else ""
     return (
-        f'<text x="{_f(x)}" y="{_f(y)}" font-size="{_f(size_mm)}"{weight}{middle} fill="{fill}">'
+        f'<text x="{num(x)}" y="{num(y)}" font-size="{num(size_mm)}"{weight}{middle} fill="{fill}">'
         f"{escape(text)}</text>"
     )
 
 
-def _piece_path(rings: Iterable[np.ndarray], kind: str, attrs: str = "") -> str:
+def piece_path(rings: Iterable[np.ndarray], kind: str, attrs: str = "") -> str:
     fill, opacity, stroke, width, dash = STYLES[kind]
     d = "".join(ring_d(r) for r in rings)
-    extra = f' fill-opacity="{_f(opacity)}"' if opacity < 1 else ""
+    extra = f' fill-opacity="{num(opacity)}"' if opacity < 1 else ""
     extra += f' stroke-dasharray="{dash}"' if dash else ""
     return (
         f'<path{attrs} d="{d}" fill="{fill}"{extra} fill-rule="evenodd" stroke="{stroke}" '
-        f'stroke-width="{_f(width)}" stroke-linejoin="round"/>'
+        f'stroke-width="{num(width)}" stroke-linejoin="round"/>'
     )
 
 
 def _swatch(x: float, y: float, w: float, h: float, kind: str) -> str:
     ring = np.array([[x, y], [x + w, y], [x + w, y + h], [x, y + h]])
-    return _piece_path([ring], kind)
+    if kind == "flip":
+        return (
+            f'<rect x="{num(x)}" y="{num(y)}" width="{num(w)}" height="{num(h)}" rx="0.8" fill="#ffffff" '
+            f'stroke="{FLIP}" stroke-width="0.6"/>'
+        )
+    if kind == "slit":
+        return f'<path d="M{num(x)},{num(y + h / 2)} H{num(x + w)}" stroke="{SLIT}" stroke-width="0.5"/>'
+    if kind == "bendline":
+        return f'<path d="M{num(x)},{num(y + h / 2)} H{num(x + w)}" {BENDLINE_ATTRS}/>'
+    if kind == "raised":
+        return piece_path([ring], "bent") + piece_path([ring], "raised")
+    return piece_path([ring], kind)
 
 
-def _panel_svg(cols: Sequence[Sequence[Row]], x0: float, y0: float) -> list[str]:
+def panel_svg(cols: Sequence[Sequence[Row]], x0: float, y0: float) -> list[str]:
+    """The legend and list, column by column, from the top-left corner (x0, y0)."""
     out = ['<g id="panel">']
     x = x0
     for col in cols:
@@ -98,31 +140,36 @@ def _panel_svg(cols: Sequence[Sequence[Row]], x0: float, y0: float) -> list[str]
         for r in col:
             if r.kind == "legend":
                 out.append(_swatch(x, y, 7.0, 4.2, r.piece_kind))
-                out.append(_text(x + 10.0, y + 3.4, r.lines[0], TEXT_MM))
+                out.append(text_svg(x + 10.0, y + 3.4, r.lines[0], TEXT_MM))
             elif r.kind == "heading":
-                top = y + r.height - 6.5 - (LINE_MM if r.lines[0] else 0.0)
-                out.append(_text(x, top + HEADING_MM, "Gluing order", HEADING_MM, bold=True))
-                if r.lines[0]:
-                    out.append(_text(x, top + HEADING_MM + LINE_MM, r.lines[0], TEXT_MM, fill=MUTED))
+                title, note = r.lines
+                top = y + r.height - 6.5 - (LINE_MM if note else 0.0)
+                out.append(text_svg(x, top + HEADING_MM, title, HEADING_MM, bold=True))
+                if note:
+                    out.append(text_svg(x, top + HEADING_MM + LINE_MM, note, TEXT_MM, fill=MUTED))
+            elif r.kind == "note":
+                out.append(text_svg(x, y + 1.0 + TEXT_MM, r.lines[0], TEXT_MM, fill=MUTED))
             elif r.kind == "entry":
                 base = y + TEXT_MM
-                out.append(_text(x + NUMBER_MM - 1.2, base, r.number, TEXT_MM, anchor="end", fill=MUTED))
+                out.append(text_svg(x + NUMBER_MM - 1.2, base, r.number, TEXT_MM, anchor="end", fill=MUTED))
                 out.append(_swatch(x + NUMBER_MM, base - 2.6, 4.0, 2.9, r.piece_kind))
                 rest = r.lines[0][len(r.pid) :]
                 tail = f'<tspan font-weight="normal">{escape(rest)}</tspan>' if rest else ""
                 out.append(
-                    f'<text x="{_f(x + ENTRY_TEXT_X)}" y="{_f(base)}" font-size="{_f(TEXT_MM)}" '
+                    f'<text x="{num(x + ENTRY_TEXT_X)}" y="{num(base)}" font-size="{num(TEXT_MM)}" '
                     f'font-weight="bold" fill="{INK}">{escape(r.pid)}{tail}</text>'
                 )
                 for k, line in enumerate(r.lines[1:], start=1):
-                    out.append(_text(x + ENTRY_TEXT_X + 3.0, base + k * LINE_MM, line, TEXT_MM))
+                    out.append(text_svg(x + ENTRY_TEXT_X + 3.0, base + k * LINE_MM, line, TEXT_MM))
             y += r.height
         x += max(r.width for r in col) + COLUMN_GAP_MM
     out.append("</g>")
     return out
 
 
-def _label_svg(lab: PageLabel) -> list[str]:
+def label_svg(lab: PageLabel, *, flip: bool = False) -> list[str]:
+    """A piece id in its box; on a leader line when it sits outside the piece; framed in
+    FLIP's colour when the piece is flipped before gluing."""
     from shapely.geometry import Point
     from shapely.ops import nearest_points
 
@@ -132,31 +179,87 @@ def _label_svg(lab: PageLabel) -> list[str]:
     if lab.anchor is not None:
         end = nearest_points(b.exterior, Point(*lab.anchor))[0]
         out.append(
-            f'<path d="M{_f(lab.anchor[0])},{_f(lab.anchor[1])} L{_f(end.x)},{_f(end.y)}" '
+            f'<path d="M{num(lab.anchor[0])},{num(lab.anchor[1])} L{num(end.x)},{num(end.y)}" '
             f'stroke="{INK}" stroke-width="0.25" fill="none"/>'
         )
-        out.append(f'<circle cx="{_f(lab.anchor[0])}" cy="{_f(lab.anchor[1])}" r="0.6" fill="{INK}"/>')
+        out.append(f'<circle cx="{num(lab.anchor[0])}" cy="{num(lab.anchor[1])}" r="0.6" fill="{INK}"/>')
+    if flip:
+        frame = f' class="flip" stroke="{FLIP}" stroke-width="0.6"/>'
+    elif lab.anchor is not None:
+        frame = ' stroke="#8a8a8a" stroke-width="0.2"/>'
+    else:
+        frame = "/>"
+    opacity = 0.9 if lab.anchor is not None or flip else 0.7
     out.append(
-        f'<rect x="{_f(x0)}" y="{_f(y0)}" width="{_f(x1 - x0)}" height="{_f(y1 - y0)}" rx="0.8" '
-        f'fill="#ffffff" fill-opacity="{0.9 if lab.anchor is not None else 0.7}"'
-        + (' stroke="#8a8a8a" stroke-width="0.2"/>' if lab.anchor is not None else "/>")
+        f'<rect x="{num(x0)}" y="{num(y0)}" width="{num(x1 - x0)}" height="{num(y1 - y0)}" rx="0.8" '
+        f'fill="#ffffff" fill-opacity="{num(opacity)}"' + frame
     )
     # Cap height is about 0.72 em: this baseline centres digits on the box.
-    out.append(_text(lab.x, lab.y + 0.36 * lab.size, lab.pid, lab.size, anchor="middle", bold=True))
+    out.append(text_svg(lab.x, lab.y + 0.36 * lab.size, lab.pid, lab.size, anchor="middle", bold=True))
     return out
+
+
+def geom_d(geom: BaseGeometry) -> str:
+    """Path data of the polygons in ``geom`` (rings closed) and of its lines (open)."""
+    import shapely
+    from shapely.geometry import LinearRing, LineString, Polygon
+
+    out = []
+    for g in shapely.get_parts(geom):
+        if isinstance(g, Polygon):
+            out.extend(ring_d(np.asarray(r.coords)[:-1]) for r in (g.exterior, *g.interiors))
+        elif isinstance(g, LineString | LinearRing) and len(g.coords) >= 2:
+            out.append(polyline_d(np.asarray(g.coords)))
+        elif hasattr(g, "geoms"):
+            out.append(geom_d(g))
+    return "".join(out)
 
 
 # ---------------------------------------------------------------------------------------------------
 # The page
 
 
-def _scale_text(s: float) -> str:
+def scale_text(s: float) -> str:
+    if abs(s - 1) < 5e-4:
+        return "1 : 1"
     if s < 1:
         return f"1 : {1 / s:.3g}"
     return f"{s:.3g} : 1"
 
 
-def guide_page_svg(
+def title_block(
+    page_w: float, heading: str, title: str, subtitle: str, right: str
+) -> tuple[list[str], float]:
+    """The title block at the top of a page, and the y where the content below it starts."""
+    x_left, x_right = MARGIN_MM, page_w - MARGIN_MM
+    base1 = MARGIN_MM + LAYER_MM * 0.8
+    base2 = base1 + SUBTITLE_MM * 2.0
+    rule_y = base2 + 3.0
+    title_x = x_left + text_width(heading, LAYER_MM, bold=True) + 4.0
+    right_w = text_width(right, SUBTITLE_MM)
+    return [
+        '<g id="title">',
+        text_svg(x_left, base1, heading, LAYER_MM, bold=True),
+        text_svg(title_x, base1, shorten(title, TITLE_MM, x_right - title_x), TITLE_MM),
+        text_svg(
+            x_left,
+            base2,
+            shorten(subtitle, SUBTITLE_MM, x_right - x_left - right_w - 6.0),
+            SUBTITLE_MM,
+            fill=MUTED,
+        ),
+        text_svg(x_right, base2, right, SUBTITLE_MM, anchor="end", fill=MUTED),
+        f'<path d="M{num(x_left)},{num(rule_y)} H{num(x_right)}" stroke="#9a9a9a" stroke-width="0.3"/>',
+        "</g>",
+    ], rule_y + 6.0
+
+
+def _entry_span(cols: Sequence[Sequence[Row]]) -> str:
+    numbers = [r.number.rstrip(".") for c in cols for r in c if r.kind == "entry"]
+    return f"{numbers[0]}–{numbers[-1]}" if numbers else ""
+
+
+def guide_layer_svgs(
     *,
     title: str,
     layer: int,
@@ -167,8 +270,16 @@ def guide_page_svg(
     order: list[str],
     page_mm: tuple[float, float] = (297.0, 210.0),
     metadata: dict[str, str] | None = None,
-) -> str:
-    """One printable page of the assembly guide, for one layer, as SVG text in true millimetres.
+    flip: Iterable[str] = (),
+    earlier: Sequence[Piece] = (),
+    notes: Mapping[str, Note] | None = None,
+    raised: Mapping[str, BaseGeometry] | None = None,
+) -> list[str]:
+    """The printable pages of the assembly guide for one layer, as SVG texts in true millimetres.
+
+    The first page holds the drawing and as much of the gluing-order list as leaves the drawing
+    at least ``MIN_DRAW_SHARE`` of the scale it would have alone; the list continues on further
+    pages. A layer never fails for lack of room.
 
     Parameters
     ----------
@@ -181,24 +292,33 @@ def guide_page_svg(
     below : list of Piece
         Pieces of the layer underneath, drawn as grey outlines (empty for layer 0).
     pieces : list of Piece
-        This layer's pieces, ids unique. A bent piece's supports are usually among them; one that
-        is not is taken to be on an earlier layer (named in the list, not ordered).
+        The pieces glued on this page, ids unique. A bent piece's supports are usually among
+        them; one that is not is taken to be glued earlier (named in the list, not ordered).
     order : list of str
-        Every id of ``pieces`` once, in gluing order, each bent piece after its supports
-        (see :func:`gluing_order`).
+        Every id of ``pieces`` once, in gluing order, each bent piece after its supports.
     page_mm : (float, float), optional
         Page width and height; A4 landscape by default. The list goes beside the drawing or
         below it, whichever lets the drawing be larger.
+    flip : iterable of str, optional
+        Ids of pieces cut mirrored, their number engraved on the face glued down: marked
+        "flip before gluing" in the list and framed in the drawing.
+    earlier : sequence of Piece, optional
+        Supports of this page's bent sheets glued on an earlier page: drawn, not listed.
+    notes, raised : mapping, optional
+        What each entry says beyond its kind, and each bent sheet's raised part (diagram mm),
+        from :func:`~tactilemake.io.guide_layout.stack_notes` over the whole stack; worked out
+        from ``below``, ``earlier`` and ``pieces`` when not given.
 
     Returns
     -------
-    str
-        A standalone SVG document.
+    list of str
+        Standalone SVG documents, the first with the drawing.
 
     Raises
     ------
     ValueError
-        On malformed pieces, an ``order`` that is not a valid gluing order, or a page too small.
+        On malformed pieces, an ``order`` that is not a valid gluing order, or a page too small
+        for a title and a drawing (less than 80 x 80 mm inside the margins).
     """
     page_w, page_h = page_mm
     if not (width_mm > 0 and height_mm > 0):
@@ -208,17 +328,23 @@ def guide_page_svg(
     check_pieces(below, "below")
     check_pieces(pieces, "pieces")
     check_order(pieces, order)
+    from shapely.affinity import affine_transform
     from shapely.ops import unary_union
 
-    # Title block.
-    x_left, x_right = MARGIN_MM, page_w - MARGIN_MM
-    base1 = MARGIN_MM + LAYER_MM * 0.8
-    base2 = base1 + SUBTITLE_MM * 2.0
-    rule_y = base2 + 3.0
-    top = rule_y + 6.0
-    bottom = page_h - MARGIN_MM
-    layer_text = f"Layer {layer}"
-    title_x = x_left + text_width(layer_text, LAYER_MM, bold=True) + 4.0
+    flips = {pid for pid in flip if any(p.id == pid for p in pieces)}
+    if notes is None or raised is None:
+        everything = [*below, *earlier, *pieces]
+        page = {p.id: layer - 1 for p in [*below, *earlier]} | {p.id: layer for p in pieces}
+        notes, raised = stack_notes(everything, [p.id for p in [*below, *earlier]] + order, page, flips)
+    on_page = {p.id for p in pieces}
+    raised = {pid: g for pid, g in raised.items() if pid in on_page}
+    polys_mm = {p.id: polygon([p.outer, *p.holes]) for p in pieces}
+    bendlines = {
+        pid: line
+        for pid, g in raised.items()
+        if not (line := g.boundary.intersection(polys_mm[pid].buffer(-0.3))).is_empty
+    }
+
     n_sup = sum(p.role == "support" for p in pieces)
     n_bent = sum(p.bent for p in pieces)
     counts = [f"{len(pieces)} piece{'s' * (len(pieces) != 1)}"]
@@ -226,61 +352,73 @@ def guide_page_svg(
         counts.append(f"{n_sup} support{'s' * (n_sup != 1)}")
     if n_bent:
         counts.append(f"{n_bent} bent")
+    if flips:
+        counts.append(f"{len(flips)} to flip")
     where = f"glue onto layer {layer - 1}" if below else ("base sheet" if layer == 0 else "")
     subtitle = " · ".join([s for s in (where, ", ".join(counts)) if s])
+    top = title_block(page_w, f"Layer {layer}", title, subtitle, "")[1]
+    content = (MARGIN_MM, top, page_w - MARGIN_MM, page_h - MARGIN_MM)
 
     # The list is laid out before the labels with room for the worst case, so one layout serves.
     present = {p.kind for p in pieces} | ({"below"} if below else set())
-    kinds = [k for k in ("below", "main", "support", "bent") if k in present]
-    rows = panel_rows(pieces, order, kinds, None)
-    lay = layout(rows, (x_left, top, x_right, bottom), width_mm, height_mm, prefer_side=page_w >= page_h)
-    if lay is None:
-        raise ValueError(
-            f"page_mm {page_mm} leaves no room for the drawing beside a list of {len(order)} pieces"
-        )
-    cols, panel_xy, draw, s, (ox, oy) = lay
+    present |= {"raised"} if raised else set()
+    present |= {"bendline"} if bendlines else set()
+    present |= {"slit"} if any(p.slits for p in pieces) else set()
+    present |= {"flip"} if flips else set()
+    kinds = [
+        k for k in ("below", "main", "support", "bent", "raised", "bendline", "slit", "flip") if k in present
+    ]
+    rows = panel_rows(pieces, order, kinds, None, notes)
+    continued = note_row("The list continues on the next page.")
+    again = heading_row("Gluing order, continued", NOTE, False)
+    first, more = paginate(
+        rows, content, width_mm, height_mm, prefer_side=page_w >= page_h, continued=continued, heading=again
+    )
+    cols, panel_xy, draw, s, (ox, oy) = first
 
-    def page(ring: np.ndarray) -> np.ndarray:
+    def to_page(ring: np.ndarray) -> np.ndarray:
         return np.asarray(ring, dtype=float) * s + (ox, oy)  # (n, 2) page mm
 
-    polys = {p.id: polygon([page(r) for r in (p.outer, *p.holes)]) for p in pieces}
-    preferred = {p.id: None if p.label_xy is None else tuple(page(np.array([p.label_xy]))[0]) for p in pieces}
+    def geom_page(g: BaseGeometry) -> BaseGeometry:
+        return affine_transform(g, [s, 0.0, 0.0, s, ox, oy])
+
+    polys = {pid: geom_page(g) for pid, g in polys_mm.items()}
+    preferred = {
+        p.id: None if p.label_xy is None else tuple(to_page(np.array([p.label_xy]))[0]) for p in pieces
+    }
     covers = {
         p.id: unary_union([polys[t] for t in p.supports if t in polys])
         for p in pieces
         if p.bent and p.supports
     }
     labels = place_labels(polys, order, preferred, covers, draw)
-    final = iter(panel_rows(pieces, order, kinds, {pid for pid in order if pid not in labels}))
-    cols = [[next(final) for _ in col] for col in cols]
+    unlabelled = {pid for pid in order if pid not in labels}
+    final = iter(panel_rows(pieces, order, kinds, unlabelled, notes))
+    # The rows as laid out, by identity, to the rows as printed.
+    printed = {id(r): next(final) for r in rows}
+    printed[id(continued)] = continued
+    printed[id(again)] = heading_row("Gluing order, continued", NOTE if unlabelled else "", False)
 
+    def final_cols(page_cols: Sequence[Sequence[Row]]) -> list[list[Row]]:
+        return [[printed[id(r)] for r in c] for c in page_cols]
+
+    n_pages = 1 + len(more)
+    of = f" · page 1 of {n_pages}" if n_pages > 1 else ""
+    right = f"scale {scale_text(s)} · diagram {width_mm:.0f} × {height_mm:.0f} mm"
+    block, _ = title_block(page_w, f"Layer {layer}", title, subtitle + of, right)
     out = [
-        "<defs>"
-        '<pattern id="tm-hatch" patternUnits="userSpaceOnUse" width="1.8" height="1.8" '
-        'patternTransform="rotate(45)">'
-        '<rect width="1.8" height="1.8" fill="#fdebd3"/>'
-        '<path d="M0,0 L0,1.8" stroke="#e08a2e" stroke-width="0.6"/>'
-        "</pattern></defs>",
-        f'<rect width="{_f(page_w)}" height="{_f(page_h)}" fill="#ffffff"/>',
-        '<g id="title">',
-        _text(x_left, base1, layer_text, LAYER_MM, bold=True),
-        _text(title_x, base1, shorten(title, TITLE_MM, x_right - title_x), TITLE_MM),
-        _text(x_left, base2, subtitle, SUBTITLE_MM, fill=MUTED),
-        _text(
-            x_right,
-            base2,
-            f"scale {_scale_text(s)} · diagram {width_mm:.0f} × {height_mm:.0f} mm",
-            SUBTITLE_MM,
-            anchor="end",
-            fill=MUTED,
-        ),
-        f'<path d="M{_f(x_left)},{_f(rule_y)} H{_f(x_right)}" stroke="#9a9a9a" stroke-width="0.3"/>',
-        "</g>",
+        DEFS,
+        f'<rect width="{num(page_w)}" height="{num(page_h)}" fill="#ffffff"/>',
+        *block,
         '<g id="drawing">',
-        f'<rect x="{_f(ox)}" y="{_f(oy)}" width="{_f(s * width_mm)}" height="{_f(s * height_mm)}" '
+        f'<rect x="{num(ox)}" y="{num(oy)}" width="{num(s * width_mm)}" height="{num(s * height_mm)}" '
         'fill="none" stroke="#cccccc" stroke-width="0.25" stroke-dasharray="1 1"/>',
         '<g id="below">',
-        *(_piece_path([page(r) for r in (p.outer, *p.holes)], "below") for p in below),
+        *(piece_path([to_page(r) for r in (p.outer, *p.holes)], "below") for p in below),
+        *(
+            piece_path([to_page(r) for r in (p.outer, *p.holes)], "support", f' data-id="{escape(p.id)}"')
+            for p in earlier
+        ),
         "</g>",
         '<g id="pieces">',
     ]
@@ -288,29 +426,68 @@ def guide_page_svg(
     for kind in ("support", "main", "bent"):
         for p in pieces:
             if p.kind == kind:
-                rings = [page(r) for r in (p.outer, *p.holes)]
-                out.append(_piece_path(rings, kind, f' class="piece {kind}" data-id="{escape(p.id)}"'))
+                rings = [to_page(r) for r in (p.outer, *p.holes)]
+                out.append(piece_path(rings, kind, f' class="piece {kind}" data-id="{escape(p.id)}"'))
     # A support's outline again, over the sheet that hides it.
     stroke, width = STYLES["support"][2:4]
     out.extend(
-        f'<path d="{"".join(ring_d(page(r)) for r in (p.outer, *p.holes))}" fill="none" '
-        f'stroke="{stroke}" stroke-width="{_f(width)}"/>'
+        f'<path d="{"".join(ring_d(to_page(r)) for r in (p.outer, *p.holes))}" fill="none" '
+        f'stroke="{stroke}" stroke-width="{num(width)}"/>'
         for p in pieces
         if p.role == "support" and not p.bent
     )
     out.append("</g>")
+    out.append('<g id="bends">')
+    for pid in order:
+        if pid in raised:
+            d = geom_d(geom_page(raised[pid]))
+            out.append(f'<path class="raised" data-id="{escape(pid)}" d="{d}" {RAISED}/>')
+    for pid in order:
+        if pid in bendlines:
+            d = geom_d(geom_page(bendlines[pid]))
+            out.append(f'<path class="bendline" data-id="{escape(pid)}" d="{d}" {BENDLINE_ATTRS}/>')
+    for p in pieces:
+        for slit in p.slits:
+            out.append(
+                f'<path class="slit" data-id="{escape(p.id)}" d="{polyline_d(to_page(slit))}" fill="none" '
+                f'stroke="{SLIT}" stroke-width="0.5" stroke-linejoin="round"/>'
+            )
+    out.append("</g>")
     out.append('<g id="labels">')
     for pid in order:
         if pid in labels:
-            out.extend(_label_svg(labels[pid]))
+            out.extend(label_svg(labels[pid], flip=pid in flips))
     out.append("</g>")
     out.append("</g>")
-    out.extend(_panel_svg(cols, *panel_xy))
-    return svg_document(
-        width=_f(page_w),
-        height=_f(page_h),
-        title=f"{title}: layer {layer}",
-        metadata=metadata or {},
-        body=out,
-        root_attrs=' font-family="sans-serif"',
-    )
+    out.extend(panel_svg(final_cols(cols), *panel_xy))
+    meta = metadata or {}
+    svgs = [
+        svg_document(
+            width=num(page_w),
+            height=num(page_h),
+            title=f"{title}: layer {layer}",
+            metadata=meta,
+            body=out,
+            root_attrs=' font-family="sans-serif"',
+        )
+    ]
+    for k, page_cols in enumerate(more, start=2):
+        cont = final_cols(page_cols)
+        sub = f"gluing order, entries {_entry_span(cont)} · page {k} of {n_pages}"
+        block, top = title_block(page_w, f"Layer {layer}", title, sub, "continued")
+        svgs.append(
+            svg_document(
+                width=num(page_w),
+                height=num(page_h),
+                title=f"{title}: layer {layer}, page {k}",
+                metadata=meta,
+                body=[
+                    DEFS,
+                    f'<rect width="{num(page_w)}" height="{num(page_h)}" fill="#ffffff"/>',
+                    *block,
+                    *panel_svg(cont, MARGIN_MM, top),
+                ],
+                root_attrs=' font-family="sans-serif"',
+            )
+        )
+    return svgs

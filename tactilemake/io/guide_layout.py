@@ -1,4 +1,5 @@
-"""Layout of an assembly-guide page: text metrics, the gluing-order list in columns, the
+"""Layout of assembly-guide pages: which page each piece goes on, what its entry says, text
+metrics, the gluing-order list in columns (continued on further pages when long), the
 drawing's scale and place, and where each piece's id goes. Pure: numbers in, positions out.
 
 Page coordinates are millimetres with y pointing down.
@@ -7,7 +8,7 @@ Page coordinates are millimetres with y pointing down.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, NamedTuple
 
@@ -39,7 +40,14 @@ LEGEND = {
     "main": "Flat piece",
     "support": "Support under a bent sheet",
     "bent": "Bent sheet over its supports",
+    "raised": "Raised part of a bent sheet",
+    "bendline": "Bend line: the sheet rises inside it",
+    "slit": "Slit, cut through the sheet",
+    "flip": "Flip before gluing (number underneath)",
 }
+#: A drawing on the first page of a layer is drawn at least this share of the scale it would
+#: have alone on the page; a list that would shrink it more continues on the next page.
+MIN_DRAW_SHARE = 0.6
 
 
 def check_pieces(pieces: Sequence[Piece], name: str) -> None:
@@ -79,6 +87,84 @@ def check_order(pieces: Sequence[Piece], order: Sequence[str]) -> None:
         for s in p.supports:
             if s in pos and pos[s] > pos[p.id]:
                 raise ValueError(f"order: bent piece {p.id!r} comes before its support {s!r}")
+
+
+def guide_pages(pieces: Sequence[Piece]) -> dict[str, int]:
+    """The layer page each piece is shown and listed on: its own layer's, except a support
+    under a bent sheet of a lower layer, which goes with that sheet (it is glued before it)."""
+    page = {p.id: p.layer for p in pieces}
+    for p in pieces:
+        for s in p.supports:
+            if s in page:
+                page[s] = min(page[s], p.layer)
+    return page
+
+
+#: Two pieces rest on each other when their outlines share at least this much area (mm2), or
+#: OVERLAP_SHARE of the smaller; outlines that only touch share none.
+OVERLAP_MM2 = 1.0
+OVERLAP_SHARE = 0.02
+
+
+def stack_notes(
+    pieces: Sequence[Piece], order: Sequence[str], page: Mapping[str, int], flip: set[str] | frozenset[str]
+) -> tuple[dict[str, Note], dict[str, BaseGeometry]]:
+    """What rests on what, from the outlines: notes for the list, and the raised part of each
+    bent sheet (diagram mm) that rises over supports, its own or those of the sheet it rests on.
+
+    A bent sheet without supports rests on the pieces of the page below it that it overlaps; a
+    support rests on the supports glued before it on its page that it overlaps.
+    """
+    import shapely
+    from shapely import STRtree
+    from shapely.geometry import Polygon
+    from shapely.ops import unary_union
+
+    by_id = {p.id: p for p in pieces}
+    polys = {p.id: polygon([p.outer, *p.holes]) for p in pieces}
+    ids = list(polys)
+    tree = STRtree([polys[i] for i in ids])
+    pos = {pid: k for k, pid in enumerate(order)}
+
+    def under(pid: str, keep) -> tuple[str, ...]:
+        a = polys[pid]
+        found = []
+        for j in tree.query(a):
+            q = ids[int(j)]
+            if q == pid or not keep(by_id[q]):
+                continue
+            shared = a.intersection(polys[q]).area
+            if shared >= max(OVERLAP_MM2, OVERLAP_SHARE * min(a.area, polys[q].area)):
+                found.append(q)
+        return tuple(sorted(found, key=lambda q: pos.get(q, len(pos))))
+
+    notes: dict[str, Note] = {}
+    raised: dict[str, BaseGeometry] = {}
+    for pid in sorted(by_id, key=lambda q: pos.get(q, len(pos))):  # lower sheets first
+        p = by_id[pid]
+        rests_on: tuple[str, ...] = ()
+        on: tuple[str, ...] = ()
+        if p.bent and not p.supports:
+            rests_on = under(pid, lambda q, p=p: q.role == "main" and page[q.id] == page[p.id] - 1)
+        if p.role == "support":
+            on = under(
+                pid,
+                lambda q, p=p: (
+                    q.role == "support" and page[q.id] == page[p.id] and pos.get(q.id, 0) < pos.get(p.id, 0)
+                ),
+            )
+        if p.bent:
+            lift = [polys[s] for s in p.supports if s in polys] or [
+                raised[q] for q in rests_on if q in raised
+            ]
+            if lift:
+                part = polys[pid].intersection(unary_union(lift))
+                kept = [g for g in shapely.get_parts(part) if isinstance(g, Polygon) and g.area > 0.5]
+                if kept:
+                    raised[pid] = unary_union(kept)
+        if rests_on or on or pid in flip:
+            notes[pid] = Note(rests_on, on, pid in flip)
+    return notes, raised
 
 
 def _em(ch: str) -> float:
@@ -141,19 +227,60 @@ STAR = " *"  # after the entry of a piece whose id is not in the drawing
 NOTE = "* too small to label in the drawing"
 
 
-def _entry_lines(p: Piece, carried_by: list[str], unlabelled: bool) -> tuple[str, ...]:
-    if p.bent and p.supports:
-        words = [f"{p.id} bent over"] + [f"{s}," for s in p.supports[:-1]] + [p.supports[-1]]
-    elif p.bent:
-        words = [f"{p.id} bent"]
-    elif p.role == "support" and carried_by:
-        words = [f"{p.id} support under"] + [f"{c}," for c in carried_by[:-1]] + [carried_by[-1]]
+@dataclass(frozen=True)
+class Note:
+    """What an entry says beyond a piece's id and kind, worked out from the whole stack."""
+
+    rests_on: tuple[str, ...] = ()  # a bent sheet without supports: the pieces right under it
+    on: tuple[str, ...] = ()  # a support: the supports glued under it before
+    flip: bool = False  # cut mirrored, its number engraved on the face glued down
+
+
+def _layers(v: float) -> str:
+    t = f"{v:.1f}".removesuffix(".0")
+    return "0" if t == "-0" else t
+
+
+def rise_text(lo: float, hi: float) -> str:
+    """How high a bent sheet rises above its own layer, from its local height range (layers)."""
+    unit = "layer" if _layers(hi) == "1" else "layers"
+    if abs(lo) < 0.05 and abs(hi) < 0.05:
+        return ""
+    if lo < -0.05:
+        return f"from {_layers(lo)} to {_layers(hi)} {unit}"
+    if lo >= 0.05:
+        return f"raised {_layers(lo)} to {_layers(hi)} {unit}"
+    return f"rises up to {_layers(hi)} {unit}"
+
+
+def _ids(ids: Sequence[str]) -> str:
+    return ", ".join(ids)
+
+
+def entry_text(p: Piece, carried_by: Sequence[str], note: Note) -> str:
+    """The entry of a piece in the gluing-order list, starting with its id."""
+    if p.bent:
+        under = p.supports or note.rests_on
+        clauses = [f"rests on {_ids(under)}"] if under else []
+        clauses += [t] if (t := rise_text(*p.local_range)) else []
+        text = f"{p.id} bent: " + "; ".join(clauses) if clauses else f"{p.id} bent"
     elif p.role == "support":
-        words = [f"{p.id} support"]
+        text = f"{p.id} support"
+        if carried_by:
+            text += f" under {_ids(carried_by)}"
+        if note.on:
+            text += f", on {_ids(note.on)}"
     else:
-        words = [p.id]
+        text = p.id
+    if note.flip:
+        text += "; flip before gluing" if p.bent else " flip before gluing"
+    return text
+
+
+def _entry_lines(p: Piece, carried_by: list[str], unlabelled: bool, note: Note) -> tuple[str, ...]:
     # Wrapped as if starred, so that an entry takes the same room with or without its star.
-    words[-1] += STAR
+    words = (entry_text(p, carried_by, note) + STAR).split(" ")
+    words = [f"{words[0]} {words[1]}", *words[2:]] if words[1] == "*" else words
     lines: list[str] = []
     for w in words:
         if lines and text_width(f"{lines[-1]} {w}", TEXT_MM) <= ENTRY_MAX_MM - ENTRY_TEXT_X:
@@ -165,37 +292,61 @@ def _entry_lines(p: Piece, carried_by: list[str], unlabelled: bool) -> tuple[str
     return tuple(lines)
 
 
+def legend_rows(kinds: Sequence[str]) -> list[Row]:
+    return [
+        Row("legend", 6.0, 10.0 + text_width(LEGEND[k], TEXT_MM), piece_kind=k, lines=(LEGEND[k],))
+        for k in kinds
+    ]
+
+
+def heading_row(title: str, note: str, after_legend: bool) -> Row:
+    """A list's heading, with a muted line under it when ``note`` is given."""
+    width = max(text_width(title, HEADING_MM, bold=True), text_width(note, TEXT_MM))
+    return Row(
+        "heading", (9.0 if after_legend else 6.5) + (LINE_MM if note else 0.0), width, lines=(title, note)
+    )
+
+
+def note_row(text: str) -> Row:
+    return Row("note", LINE_MM + 1.0, text_width(text, TEXT_MM), lines=(text,))
+
+
 def panel_rows(
-    pieces: Sequence[Piece], order: Sequence[str], kinds: Sequence[str], unlabelled: set[str] | None
+    pieces: Sequence[Piece],
+    order: Sequence[str],
+    kinds: Sequence[str],
+    unlabelled: set[str] | None,
+    notes: Mapping[str, Note] | None = None,
 ) -> list[Row]:
     """Legend, heading and one entry per piece.
 
     ``unlabelled`` None lays out for the worst case: the sizes are never smaller than for any set
     of ids left out of the drawing, so a layout made with None fits the final rows.
     """
-    rows = [
-        Row("legend", 6.0, 10.0 + text_width(LEGEND[k], TEXT_MM), piece_kind=k, lines=(LEGEND[k],))
-        for k in kinds
-    ]
+    rows = legend_rows(kinds)
     # Under the heading, a line explains the stars. The layout has room for it; it goes, and
     # the column grows shorter, when every id is in the drawing.
     note = NOTE if unlabelled is None or unlabelled else ""
-    head_w = max(text_width("Gluing order", HEADING_MM, bold=True), text_width(NOTE, TEXT_MM))
-    head_h = (9.0 if rows else 6.5) + (LINE_MM if note else 0.0)
-    rows.append(Row("heading", head_h, head_w, lines=(note,)))
+    rows.append(heading_row("Gluing order", note, bool(rows)))
     by_id = {p.id: p for p in pieces}
     carried_by: dict[str, list[str]] = {pid: [] for pid in order}
     for pid in order:
         for s in by_id[pid].supports:
             if s in carried_by:
                 carried_by[s].append(pid)
+    notes = notes or {}
     for n, pid in enumerate(order, start=1):
         p = by_id[pid]
-        lines = _entry_lines(p, carried_by[pid], unlabelled is not None and pid in unlabelled)
-        starred = (*lines[:-1], lines[-1].removesuffix(STAR) + STAR)
-        width = ENTRY_TEXT_X + max(text_width(t, TEXT_MM, bold=(i == 0)) for i, t in enumerate(starred))
-        rows.append(Row("entry", LINE_MM * len(lines), width, p.kind, f"{n}.", pid, lines))
+        starred = unlabelled is not None and pid in unlabelled
+        lines = _entry_lines(p, carried_by[pid], starred, notes.get(pid, Note()))
+        rows.append(entry_row(p.kind, f"{n}.", pid, lines))
     return rows
+
+
+def entry_row(piece_kind: str, number: str, pid: str, lines: tuple[str, ...]) -> Row:
+    starred = (*lines[:-1], lines[-1].removesuffix(STAR) + STAR)
+    width = ENTRY_TEXT_X + max(text_width(t, TEXT_MM, bold=(i == 0)) for i, t in enumerate(starred))
+    return Row("entry", LINE_MM * len(lines), width, piece_kind, number, pid, lines)
 
 
 def columns(rows: Sequence[Row], max_h: float) -> list[list[Row]]:
@@ -268,6 +419,75 @@ def layout(
         panel_xy = (x1 - panel_w, y0) if side else (x0, oy + s * height_mm + gap)
         best = Layout(cols, panel_xy, draw, s, (ox, oy))
     return best
+
+
+class Pages(NamedTuple):
+    first: Layout  # the drawing and the start of the list
+    more: list[list[list[Row]]]  # further pages of the list, each a list of columns
+
+
+def _alone(content: tuple[float, float, float, float], width_mm: float, height_mm: float) -> Layout:
+    """The drawing on the whole content box, centred across it, with no list beside it."""
+    x0, y0, x1, y1 = content
+    s = min((x1 - x0) / width_mm, (y1 - y0) / height_mm)
+    return Layout([], (x1, y0), content, s, (x0 + 0.5 * (x1 - x0 - s * width_mm), y0))
+
+
+def paginate(
+    rows: Sequence[Row],
+    content: tuple[float, float, float, float],
+    width_mm: float,
+    height_mm: float,
+    *,
+    prefer_side: bool,
+    continued: Row,
+    heading: Row,
+) -> Pages:
+    """The drawing with as much of the list as leaves it at least MIN_DRAW_SHARE of its
+    scale alone on the page; the rest of the list on further pages, in columns.
+
+    ``continued`` ends the first page's list when entries are left over; ``heading`` starts
+    each further page. Never fails: at worst the first page holds the drawing alone.
+    """
+    x0, y0, x1, y1 = content
+    alone = _alone(content, width_mm, height_mm)
+    entries = [i for i, r in enumerate(rows) if r.kind == "entry"]
+    legend = next((i for i, r in enumerate(rows) if r.kind != "legend"), len(rows))
+
+    def part(k: int) -> list[Row]:
+        """The first page's rows with ``k`` entries: with none, the legend alone."""
+        if k == len(entries):
+            return list(rows)
+        return [*(rows[: entries[k - 1] + 1] if k else rows[:legend]), continued]
+
+    def first(k: int) -> Layout | None:
+        lay = layout(part(k), content, width_mm, height_mm, prefer_side=prefer_side)
+        return lay if lay is not None and lay.scale >= MIN_DRAW_SHARE * alone.scale else None
+
+    k, best = len(entries), first(len(entries))
+    if best is None:
+        lo, hi = -1, len(entries) - 1  # first(lo) fits (-1: the drawing alone); first(hi + 1) does not
+        while lo < hi:
+            mid = (lo + hi + 1) // 2
+            if first(mid) is not None:
+                lo = mid
+            else:
+                hi = mid - 1
+        k = lo
+        best = first(k) if k >= 0 else alone
+    assert best is not None  # first(lo) fits once the search ends
+    if k == len(entries):
+        rest: list[Row] = []
+    elif k > 0:
+        rest = [heading, *rows[entries[k - 1] + 1 :]]
+    else:
+        rest = list(rows[legend:] if k == 0 else rows)
+    more: list[list[list[Row]]] = []
+    for col in columns(rest, y1 - y0) if rest else []:
+        if not more or columns_width([*more[-1], col]) > x1 - x0:
+            more.append([])
+        more[-1].append(col)
+    return Pages(best, more)
 
 
 # ---------------------------------------------------------------------------------------------------

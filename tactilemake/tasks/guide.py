@@ -1,74 +1,109 @@
-"""Writer ``guide``: the assembly guide, a page per layer (SVG) and all pages as one PDF."""
+"""Writer ``guide``: the assembly guide, a map per nested sheet and pages per layer (SVG), all of
+them as one PDF, and optionally 1:1 templates of every layer (a second PDF)."""
 
 from __future__ import annotations
 
 from typing import Annotated
 
-from tactilemake.core.artifacts import LayerSet, Piece
-from tactilemake.core.errors import StageError
-from tactilemake.speclang.model import PositiveMM, StageParams, at_least, at_most
+from tactilemake.core.artifacts import LayerSet, Nesting
+from tactilemake.speclang.model import Flag, PositiveMM, StageParams, at_least, at_most
 from tactilemake.tasks.base import TaskContext, identity_values
 
 NAME = "guide"
-DOC = "assembly guide: a page per layer (SVG, and all pages as one PDF) with the gluing order"
-READS = (LayerSet,)
+DOC = "assembly guide: sheet maps and pages per layer with the gluing order (SVG, one PDF); 1:1 templates"
+READS = (LayerSet, Nesting)
 TARGETS = ("guide/", "guide.pdf")
 FORMATS = ("pdf",)
+#: Written into guide/ when ``templates`` is on.
+TEMPLATES = "guide/templates.pdf"
 
 
 class Params(StageParams):
     #: A4 landscape; a page needs room for a title, a list and a drawing.
     page_width_mm: Annotated[PositiveMM, at_least(100.0), at_most(2000.0)] = 297.0
     page_height_mm: Annotated[PositiveMM, at_least(100.0), at_most(2000.0)] = 210.0
+    #: Also write every layer at true scale, tiled over pages of this size, to guide/templates.pdf.
+    templates: Flag = False
 
 
 values = identity_values
 
 
-def run(ctx: TaskContext, params: Params, layers: LayerSet) -> None:
+def run(ctx: TaskContext, params: Params, layers: LayerSet, nesting: Nesting) -> None:
+    from tactilemake.io.guide import guide_layer_svgs
+    from tactilemake.io.guide_layout import guide_pages, stack_notes
+    from tactilemake.io.guide_sheets import sheet_map_svgs, template_svgs
     from tactilemake.io.pdf import pages_pdf
 
+    title = ctx.values["title"]
+    page_mm = (params.page_width_mm, params.page_height_mm)
     by_id = {p.id: p for p in layers.pieces}
-    position = {pid: i for i, pid in enumerate(layers.order)}
+    page = guide_pages(layers.pieces)
+    flip = {pl.id for sh in nesting.sheets for pl in sh.placements if pl.mirrored}
+    flip |= {p.id for p in layers.pieces if p.label is not None and p.label.underside}
+    notes, raised = stack_notes(layers.pieces, layers.order, page, flip)
 
-    def page_of(p: Piece) -> int:
-        # A bent sheet goes on the page where its last support is glued.
-        return max([p.layer, *(by_id[s].layer for s in p.supports)])
+    pages: list[str] = []
+    for sheet in nesting.sheets:
+        svgs = sheet_map_svgs(
+            title=title,
+            sheet=sheet,
+            n_sheets=len(nesting.sheets),
+            pieces=by_id,
+            order=layers.order,
+            page_of=page,
+            flip=flip,
+            page_mm=page_mm,
+            metadata={**ctx.metadata(), "sheet": str(sheet.index + 1)},
+        )
+        for k, svg in enumerate(svgs, start=1):
+            ctx.write_text(f"guide/sheet-{sheet.index + 1:02d}{f'-{k}' if k > 1 else ''}.svg", svg)
+        pages += svgs
 
-    pages: dict[int, list[Piece]] = {}
-    for p in layers.pieces:
-        pages.setdefault(page_of(p), []).append(p)
-    svgs = []
-    for level in sorted(pages):
-        here = sorted(pages[level], key=lambda p: position[p.id])
-        try:
-            svg = _page(ctx, params, layers, level, here, page_of)
-        except ValueError as exc:
-            raise StageError(
-                ctx.job.task,
-                f"layer {level} ({len(here)} pieces) does not fit a {params.page_width_mm:g} x "
-                f"{params.page_height_mm:g} mm guide page ({exc}); "
-                "use a larger page_width_mm and page_height_mm",
-            ) from None
-        ctx.write_text(f"guide/layer-{level:02d}.svg", svg)
-        svgs.append(svg)
+    levels = sorted(set(page.values()))
+    templates: list[str] = []
+    for level in levels:
+        order = [pid for pid in layers.order if page[pid] == level]
+        here = [by_id[pid] for pid in order]
+        below = [p for p in layers.pieces if p.role == "main" and page[p.id] == level - 1]
+        mine = {p.id for p in here}
+        earlier = sorted(
+            {s for p in here for s in p.supports if s in by_id and s not in mine},
+            key=layers.order.index,
+        )
+        svgs = guide_layer_svgs(
+            title=title,
+            layer=level,
+            width_mm=layers.width_mm,
+            height_mm=layers.height_mm,
+            below=below,
+            pieces=here,
+            order=order,
+            page_mm=page_mm,
+            metadata={**ctx.metadata(), "layer": str(level)},
+            flip=flip,
+            earlier=[by_id[s] for s in earlier],
+            notes=notes,
+            raised=raised,
+        )
+        for k, svg in enumerate(svgs, start=1):
+            ctx.write_text(f"guide/layer-{level:02d}{f'-{k}' if k > 1 else ''}.svg", svg)
+        pages += svgs
+        if params.templates and level > 0:  # layer 0 is the base board itself
+            tiles = template_svgs(
+                title=title,
+                layer=level,
+                width_mm=layers.width_mm,
+                height_mm=layers.height_mm,
+                below=below,
+                pieces=here,
+                flip=flip,
+                page_mm=page_mm,
+                metadata={**ctx.metadata(), "layer": str(level)},
+            )
+            templates += [svg for _, svg in tiles]
     subject = f"spec {ctx.job.spec}, inputs-sha256 {ctx.key}"
-    ctx.write_bytes(
-        "guide.pdf", pages_pdf(svgs, title=f"{ctx.values['title']}: assembly guide", subject=subject)
-    )
-
-
-def _page(ctx: TaskContext, params: Params, layers: LayerSet, level: int, here: list[Piece], page_of) -> str:
-    from tactilemake.io.guide import guide_page_svg
-
-    return guide_page_svg(
-        title=ctx.values["title"],
-        layer=level,
-        width_mm=layers.width_mm,
-        height_mm=layers.height_mm,
-        below=[p for p in layers.pieces if p.role == "main" and page_of(p) == level - 1],
-        pieces=here,
-        order=[p.id for p in here],
-        page_mm=(params.page_width_mm, params.page_height_mm),
-        metadata={**ctx.metadata(), "layer": str(level)},
-    )
+    ctx.write_bytes("guide.pdf", pages_pdf(pages, title=f"{title}: assembly guide", subject=subject))
+    if templates:
+        pdf = pages_pdf(templates, title=f"{title}: 1:1 templates", subject=subject)
+        ctx.write_bytes(TEMPLATES, pdf)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from tactilemake.core.artifacts import Label, Piece
-from tactilemake.io.guide import guide_page_svg
+from tactilemake.io.guide import guide_layer_svgs
 from tactilemake.io.pdf import PDF_DATE
 from tactilemake.io.pdf import pages_pdf as guide_pdf
 
@@ -39,7 +39,8 @@ def page(**kw):
         pieces=PIECES,
         order=ORDER,
     )
-    return guide_page_svg(**(args | kw))
+    (svg,) = guide_layer_svgs(**(args | kw))
+    return svg
 
 
 def texts(svg, group=None):
@@ -57,7 +58,7 @@ def listed(svg):
 def test_a_support_from_an_earlier_layer_is_named_but_does_not_constrain_the_order():
     pieces = [Piece("2.1", rect(0, 0, 50, 50), bent=True, supports=("1s.7", "2s.1")), PIECES[2]]
     svg = page(pieces=pieces, order=["2s.1", "2.1"])
-    assert "2.1 bent over 1s.7, 2s.1" in [t for t, _ in texts(svg, "panel")]
+    assert "2.1 bent: rests on 1s.7, 2s.1" in [t for t, _ in texts(svg, "panel")]
 
 
 def test_a_piece_cannot_support_itself():
@@ -98,7 +99,7 @@ def test_the_list_is_in_gluing_order_and_bent_pieces_name_their_supports():
     assert listed(svg) == [
         "2s.1 support under 2.3",
         "2s.2 support under 2.3",
-        "2.3 bent over 2s.2, 2s.1",
+        "2.3 bent: rests on 2s.2, 2s.1",
         "2.4",
         "2.9",
         "2.10",
@@ -161,14 +162,28 @@ def test_page_is_the_same_text_every_time():
     assert page() == page()
 
 
-def test_a_long_list_still_leaves_room_for_the_drawing():
+def test_a_long_list_continues_on_the_next_page_and_leaves_room_for_the_drawing():
     pieces = [Piece(f"5.{k}", rect(2 * k % 190, 5 * (k // 95), 1.5, 4)) for k in range(1, 121)]
-    svg = page(pieces=pieces, order=[p.id for p in pieces])
-    entries = [t for t, _ in texts(svg, "panel")]
-    assert all(f"5.{k}" in entries or f"5.{k} *" in entries for k in range(1, 121))
-    assert "120." in entries
-    frame = ET.fromstring(svg).find(f".//{SVG}g[@id='drawing']/{SVG}rect")
-    assert float(frame.get("width")) > 120  # mm on an A4 page, for a 200 mm wide diagram
+    svgs = guide_layer_svgs(
+        title="T",
+        layer=5,
+        width_mm=200.0,
+        height_mm=100.0,
+        below=[],
+        pieces=pieces,
+        order=[p.id for p in pieces],
+    )
+    assert len(svgs) == 2
+    entries = [t for svg in svgs for t, _ in texts(svg, "panel")]
+    ids = [t.split(" ")[0] for t in entries if re.fullmatch(r"5\.\d+( \*)?", t)]
+    assert ids == [f"5.{k}" for k in range(1, 121)]  # each once, in order, over both pages
+    numbers = [t for t in entries if re.fullmatch(r"\d+\.", t)]
+    assert numbers == [f"{k}." for k in range(1, 121)]
+    assert "The list continues on the next page." in [t for t, _ in texts(svgs[0], "panel")]
+    assert "Gluing order, continued" in [t for t, _ in texts(svgs[1], "panel")]
+    frame = ET.fromstring(svgs[0]).find(f".//{SVG}g[@id='drawing']/{SVG}rect")
+    assert float(frame.get("width")) > 150  # mm on an A4 page, for a 200 mm wide diagram
+    assert ET.fromstring(svgs[1]).find(f".//{SVG}g[@id='drawing']") is None
 
 
 def pdf_pages(pdf):
