@@ -26,16 +26,19 @@ from tactilemake.io.guide_layout import (
     LAYER_MM,
     LINE_MM,
     MARGIN_MM,
-    NOTE,
     NUMBER_MM,
+    STAR,
     SUBTITLE_MM,
     TEXT_MM,
     TITLE_MM,
+    Detail,
     Note,
     PageLabel,
     Row,
     check_order,
     check_pieces,
+    detail_tiles,
+    heading_notes,
     heading_row,
     label_box,
     note_row,
@@ -43,6 +46,7 @@ from tactilemake.io.guide_layout import (
     panel_rows,
     place_labels,
     polygon,
+    see,
     shorten,
     stack_notes,
     text_width,
@@ -142,11 +146,11 @@ def panel_svg(cols: Sequence[Sequence[Row]], x0: float, y0: float) -> list[str]:
                 out.append(_swatch(x, y, 7.0, 4.2, r.piece_kind))
                 out.append(text_svg(x + 10.0, y + 3.4, r.lines[0], TEXT_MM))
             elif r.kind == "heading":
-                title, note = r.lines
-                top = y + r.height - 6.5 - (LINE_MM if note else 0.0)
+                title, *notes = r.lines
+                top = y + r.height - 6.5 - LINE_MM * len(notes)
                 out.append(text_svg(x, top + HEADING_MM, title, HEADING_MM, bold=True))
-                if note:
-                    out.append(text_svg(x, top + HEADING_MM + LINE_MM, note, TEXT_MM, fill=MUTED))
+                for k, note in enumerate(notes, start=1):
+                    out.append(text_svg(x, top + HEADING_MM + k * LINE_MM, note, TEXT_MM, fill=MUTED))
             elif r.kind == "note":
                 out.append(text_svg(x, y + 1.0 + TEXT_MM, r.lines[0], TEXT_MM, fill=MUTED))
             elif r.kind == "entry":
@@ -204,7 +208,7 @@ def geom_d(geom: BaseGeometry) -> str:
     import shapely
     from shapely.geometry import LinearRing, LineString, Polygon
 
-    out = []
+    out: list[str] = []
     for g in shapely.get_parts(geom):
         if isinstance(g, Polygon):
             out.extend(ring_d(np.asarray(r.coords)[:-1]) for r in (g.exterior, *g.interiors))
@@ -370,7 +374,7 @@ def guide_layer_svgs(
     ]
     rows = panel_rows(pieces, order, kinds, None, notes)
     continued = note_row("The list continues on the next page.")
-    again = heading_row("Gluing order, continued", NOTE, False)
+    again = heading_row("Gluing order, continued", heading_notes(None), False)
     first, more = paginate(
         rows, content, width_mm, height_mm, prefer_side=page_w >= page_h, continued=continued, heading=again
     )
@@ -386,26 +390,38 @@ def guide_layer_svgs(
     preferred = {
         p.id: None if p.label_xy is None else tuple(to_page(np.array([p.label_xy]))[0]) for p in pieces
     }
+    # A bent sheet's id goes where no support shows through it, a support's where no support
+    # stacked on it hides it.
     covers = {
         p.id: unary_union([polys[t] for t in p.supports if t in polys])
         for p in pieces
         if p.bent and p.supports
     }
+    for pid, note in notes.items():
+        for t in note.on:
+            if t in polys and pid in polys:
+                covers[t] = unary_union([covers[t], polys[pid]]) if t in covers else polys[pid]
     labels = place_labels(polys, order, preferred, covers, draw)
-    unlabelled = {pid for pid in order if pid not in labels}
-    final = iter(panel_rows(pieces, order, kinds, unlabelled, notes))
+    # Ids with no room in the drawing go on detail pages, the layer drawn larger in tiles.
+    missing = [pid for pid in order if pid not in labels]
+    spots_mm = {p.id: p.label_xy for p in pieces}
+    details = detail_tiles(polys_mm, order, missing, s, content, spots_mm) if missing else []
+    marks = {pid: STAR for pid in missing}
+    for d in details:
+        marks.update({pid: see(d.name) for pid in d.labels if pid in marks})
+    final = iter(panel_rows(pieces, order, kinds, marks, notes))
     # The rows as laid out, by identity, to the rows as printed.
     printed = {id(r): next(final) for r in rows}
     printed[id(continued)] = continued
-    printed[id(again)] = heading_row("Gluing order, continued", NOTE if unlabelled else "", False)
+    printed[id(again)] = heading_row("Gluing order, continued", heading_notes(marks), False)
 
     def final_cols(page_cols: Sequence[Sequence[Row]]) -> list[list[Row]]:
         return [[printed[id(r)] for r in c] for c in page_cols]
 
-    n_pages = 1 + len(more)
-    of = f" · page 1 of {n_pages}" if n_pages > 1 else ""
+    n_pages = 1 + len(more) + len(details)
+    of = f"page 1 of {n_pages} · " if n_pages > 1 else ""
     right = f"scale {scale_text(s)} · diagram {width_mm:.0f} × {height_mm:.0f} mm"
-    block, _ = title_block(page_w, f"Layer {layer}", title, subtitle + of, right)
+    block, _ = title_block(page_w, f"Layer {layer}", title, of + subtitle, right)
     out = [
         DEFS,
         f'<rect width="{num(page_w)}" height="{num(page_h)}" fill="#ffffff"/>',
@@ -413,6 +429,95 @@ def guide_layer_svgs(
         '<g id="drawing">',
         f'<rect x="{num(ox)}" y="{num(oy)}" width="{num(s * width_mm)}" height="{num(s * height_mm)}" '
         'fill="none" stroke="#cccccc" stroke-width="0.25" stroke-dasharray="1 1"/>',
+        *_pieces_svg(below, earlier, pieces, to_page),
+    ]
+    out.append('<g id="bends">')
+    for pid in order:
+        if pid in raised:
+            path = geom_d(geom_page(raised[pid]))
+            out.append(f'<path class="raised" data-id="{escape(pid)}" d="{path}" {RAISED}/>')
+    for pid in order:
+        if pid in bendlines:
+            path = geom_d(geom_page(bendlines[pid]))
+            out.append(f'<path class="bendline" data-id="{escape(pid)}" d="{path}" {BENDLINE_ATTRS}/>')
+    for p in pieces:
+        for slit in p.slits:
+            out.append(
+                f'<path class="slit" data-id="{escape(p.id)}" d="{polyline_d(to_page(slit))}" fill="none" '
+                f'stroke="{SLIT}" stroke-width="0.5" stroke-linejoin="round"/>'
+            )
+    out.append("</g>")
+    out.append('<g id="labels">')
+    for pid in order:
+        if pid in labels:
+            out.extend(label_svg(labels[pid], flip=pid in flips))
+    out.append("</g>")
+    out.append('<g id="details">')
+    for d in details:  # where each detail page lies
+        x0, y0 = to_page(np.array([d.window[:2]]))[0]
+        x1, y1 = to_page(np.array([d.window[2:]]))[0]
+        out.append(
+            f'<rect x="{num(x0)}" y="{num(y0)}" width="{num(x1 - x0)}" height="{num(y1 - y0)}" fill="none" '
+            f'stroke="{INK}" stroke-width="0.35" stroke-dasharray="3 1.5"/>'
+        )
+        out.extend(label_svg(PageLabel(d.name, x0 + 4.0, y0 + 3.0, TEXT_MM)))
+    out.append("</g>")
+    out.append("</g>")
+    out.extend(panel_svg(final_cols(cols), *panel_xy))
+    meta = metadata or {}
+    svgs = [
+        svg_document(
+            width=num(page_w),
+            height=num(page_h),
+            title=f"{title}: layer {layer}",
+            metadata=meta,
+            body=out,
+            root_attrs=' font-family="sans-serif"',
+        )
+    ]
+    for k, page_cols in enumerate(more, start=2):
+        cont = final_cols(page_cols)
+        sub = f"page {k} of {n_pages} · gluing order, entries {_entry_span(cont)}"
+        block, top = title_block(page_w, f"Layer {layer}", title, sub, "")
+        svgs.append(
+            svg_document(
+                width=num(page_w),
+                height=num(page_h),
+                title=f"{title}: layer {layer}, page {k}",
+                metadata=meta,
+                body=[
+                    DEFS,
+                    f'<rect width="{num(page_w)}" height="{num(page_h)}" fill="#ffffff"/>',
+                    *block,
+                    *panel_svg(cont, MARGIN_MM, top),
+                ],
+                root_attrs=' font-family="sans-serif"',
+            )
+        )
+    for k, d in enumerate(details, start=2 + len(more)):
+        svgs.append(
+            _detail_svg(
+                d,
+                title=title,
+                layer=layer,
+                page_mm=page_mm,
+                sub=f"page {k} of {n_pages} · detail {d.name[1:]} of {len(details)}: "
+                "the ids that had no room on page 1",
+                below=below,
+                earlier=earlier,
+                pieces=pieces,
+                flips=flips,
+                metadata=meta,
+            )
+        )
+    return svgs
+
+
+def _pieces_svg(
+    below: Sequence[Piece], earlier: Sequence[Piece], pieces: Sequence[Piece], to_page
+) -> list[str]:
+    """The layer below in grey, earlier supports, then this page's pieces by kind."""
+    out = [
         '<g id="below">',
         *(piece_path([to_page(r) for r in (p.outer, *p.holes)], "below") for p in below),
         *(
@@ -437,57 +542,60 @@ def guide_layer_svgs(
         if p.role == "support" and not p.bent
     )
     out.append("</g>")
-    out.append('<g id="bends">')
-    for pid in order:
-        if pid in raised:
-            d = geom_d(geom_page(raised[pid]))
-            out.append(f'<path class="raised" data-id="{escape(pid)}" d="{d}" {RAISED}/>')
-    for pid in order:
-        if pid in bendlines:
-            d = geom_d(geom_page(bendlines[pid]))
-            out.append(f'<path class="bendline" data-id="{escape(pid)}" d="{d}" {BENDLINE_ATTRS}/>')
-    for p in pieces:
-        for slit in p.slits:
-            out.append(
-                f'<path class="slit" data-id="{escape(p.id)}" d="{polyline_d(to_page(slit))}" fill="none" '
-                f'stroke="{SLIT}" stroke-width="0.5" stroke-linejoin="round"/>'
-            )
-    out.append("</g>")
-    out.append('<g id="labels">')
-    for pid in order:
-        if pid in labels:
-            out.extend(label_svg(labels[pid], flip=pid in flips))
-    out.append("</g>")
-    out.append("</g>")
-    out.extend(panel_svg(final_cols(cols), *panel_xy))
-    meta = metadata or {}
-    svgs = [
-        svg_document(
-            width=num(page_w),
-            height=num(page_h),
-            title=f"{title}: layer {layer}",
-            metadata=meta,
-            body=out,
-            root_attrs=' font-family="sans-serif"',
-        )
+    return out
+
+
+def _detail_svg(
+    d: Detail,
+    *,
+    title: str,
+    layer: int,
+    page_mm: tuple[float, float],
+    sub: str,
+    below: Sequence[Piece],
+    earlier: Sequence[Piece],
+    pieces: Sequence[Piece],
+    flips: set[str],
+    metadata: Mapping[str, str],
+) -> str:
+    """One detail page: the window of the layer at the detail's scale, clipped to the page."""
+    from shapely.geometry import box
+
+    page_w, page_h = page_mm
+    (wx0, wy0, wx1, wy1), sd, (x0, y0) = d.window, d.scale, d.origin
+
+    def to_page(ring: np.ndarray) -> np.ndarray:
+        return (np.asarray(ring, dtype=float) - (wx0, wy0)) * sd + (x0, y0)
+
+    seen = box(*d.window)
+
+    def shown(ps: Sequence[Piece]) -> list[Piece]:
+        return [p for p in ps if polygon([p.outer, *p.holes]).intersects(seen)]
+
+    block, _ = title_block(page_w, f"Layer {layer} · {d.name}", title, sub, f"scale {scale_text(sd)}")
+    w, h = (wx1 - wx0) * sd, (wy1 - wy0) * sd
+    body = [
+        DEFS,
+        f'<rect width="{num(page_w)}" height="{num(page_h)}" fill="#ffffff"/>',
+        *block,
+        f'<clipPath id="tm-detail"><rect x="{num(x0)}" y="{num(y0)}" width="{num(w)}" height="{num(h)}"/>'
+        "</clipPath>",
+        '<g id="drawing">',
+        '<g clip-path="url(#tm-detail)">',
+        *_pieces_svg(shown(below), shown(earlier), shown(pieces), to_page),
+        "</g>",
+        f'<rect x="{num(x0)}" y="{num(y0)}" width="{num(w)}" height="{num(h)}" fill="none" stroke="{INK}" '
+        'stroke-width="0.35" stroke-dasharray="3 1.5"/>',
+        '<g id="labels">',
+        *(line for pid, lab in d.labels.items() for line in label_svg(lab, flip=pid in flips)),
+        "</g>",
+        "</g>",
     ]
-    for k, page_cols in enumerate(more, start=2):
-        cont = final_cols(page_cols)
-        sub = f"gluing order, entries {_entry_span(cont)} · page {k} of {n_pages}"
-        block, top = title_block(page_w, f"Layer {layer}", title, sub, "continued")
-        svgs.append(
-            svg_document(
-                width=num(page_w),
-                height=num(page_h),
-                title=f"{title}: layer {layer}, page {k}",
-                metadata=meta,
-                body=[
-                    DEFS,
-                    f'<rect width="{num(page_w)}" height="{num(page_h)}" fill="#ffffff"/>',
-                    *block,
-                    *panel_svg(cont, MARGIN_MM, top),
-                ],
-                root_attrs=' font-family="sans-serif"',
-            )
-        )
-    return svgs
+    return svg_document(
+        width=num(page_w),
+        height=num(page_h),
+        title=f"{title}: layer {layer}, {d.name}",
+        metadata=metadata,
+        body=body,
+        root_attrs=' font-family="sans-serif"',
+    )

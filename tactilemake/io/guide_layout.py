@@ -223,8 +223,18 @@ NUMBER_MM = 7.5  # room for "99." before an entry's swatch
 ENTRY_TEXT_X = NUMBER_MM + 5.5
 
 
-STAR = " *"  # after the entry of a piece whose id is not in the drawing
+# Marks after an entry: its id is not in the drawing, or only on a detail page. A no-break
+# space ties a mark to the entry's last word, so that it never wraps alone.
+STAR = "\u00a0*"
 NOTE = "* too small to label in the drawing"
+SEE = "\u00a0(see\u00a0{})"
+SEE_NOTE = "(see D1): its id is on detail page D1"
+#: Entries are wrapped as if they carried the widest mark, so any mark fits the room laid out.
+WORST = SEE.format("D99")
+
+
+def see(detail: str) -> str:
+    return SEE.format(detail)
 
 
 @dataclass(frozen=True)
@@ -277,19 +287,17 @@ def entry_text(p: Piece, carried_by: Sequence[str], note: Note) -> str:
     return text
 
 
-def _entry_lines(p: Piece, carried_by: list[str], unlabelled: bool, note: Note) -> tuple[str, ...]:
-    # Wrapped as if starred, so that an entry takes the same room with or without its star.
-    words = (entry_text(p, carried_by, note) + STAR).split(" ")
-    words = [f"{words[0]} {words[1]}", *words[2:]] if words[1] == "*" else words
+def wrap_entry(text: str, mark: str | None) -> tuple[str, ...]:
+    """An entry's lines at most ENTRY_MAX_MM wide; ``mark`` None lays out for the widest mark."""
     lines: list[str] = []
-    for w in words:
+    for w in (text + WORST).split(" "):
         if lines and text_width(f"{lines[-1]} {w}", TEXT_MM) <= ENTRY_MAX_MM - ENTRY_TEXT_X:
             lines[-1] = f"{lines[-1]} {w}"
         else:
             lines.append(w)
-    if not unlabelled:
-        lines[-1] = lines[-1].removesuffix(STAR)
-    return tuple(lines)
+    if mark is not None:
+        lines[-1] = lines[-1].removesuffix(WORST) + mark
+    return tuple(line.replace("\u00a0", " ") for line in lines)
 
 
 def legend_rows(kinds: Sequence[str]) -> list[Row]:
@@ -299,11 +307,20 @@ def legend_rows(kinds: Sequence[str]) -> list[Row]:
     ]
 
 
-def heading_row(title: str, note: str, after_legend: bool) -> Row:
-    """A list's heading, with a muted line under it when ``note`` is given."""
-    width = max(text_width(title, HEADING_MM, bold=True), text_width(note, TEXT_MM))
-    return Row(
-        "heading", (9.0 if after_legend else 6.5) + (LINE_MM if note else 0.0), width, lines=(title, note)
+def heading_row(title: str, notes: Sequence[str], after_legend: bool) -> Row:
+    """A list's heading, with a muted line under it for each note."""
+    width = max([text_width(title, HEADING_MM, bold=True), *(text_width(n, TEXT_MM) for n in notes)])
+    height = (9.0 if after_legend else 6.5) + LINE_MM * len(notes)
+    return Row("heading", height, width, lines=(title, *notes))
+
+
+def heading_notes(marks: Mapping[str, str] | None) -> tuple[str, ...]:
+    """The notes that explain the marks in a list (both, for the widest layout)."""
+    if marks is None:
+        return (NOTE, SEE_NOTE)
+    star = STAR.replace("\u00a0", " ")
+    return (NOTE,) * (star in marks.values() or STAR in marks.values()) + (SEE_NOTE,) * any(
+        "(see" in m for m in marks.values()
     )
 
 
@@ -315,19 +332,19 @@ def panel_rows(
     pieces: Sequence[Piece],
     order: Sequence[str],
     kinds: Sequence[str],
-    unlabelled: set[str] | None,
+    marks: Mapping[str, str] | None,
     notes: Mapping[str, Note] | None = None,
 ) -> list[Row]:
     """Legend, heading and one entry per piece.
 
-    ``unlabelled`` None lays out for the worst case: the sizes are never smaller than for any set
-    of ids left out of the drawing, so a layout made with None fits the final rows.
+    ``marks`` (id -> STAR or ``see(detail)``, none for an id in the drawing) None lays out for
+    the worst case: the sizes are never smaller than for any marks, so a layout made with None
+    fits the final rows.
     """
     rows = legend_rows(kinds)
-    # Under the heading, a line explains the stars. The layout has room for it; it goes, and
+    # Under the heading, lines explain the marks. The layout has room for them; they go, and
     # the column grows shorter, when every id is in the drawing.
-    note = NOTE if unlabelled is None or unlabelled else ""
-    rows.append(heading_row("Gluing order", note, bool(rows)))
+    rows.append(heading_row("Gluing order", heading_notes(marks), bool(rows)))
     by_id = {p.id: p for p in pieces}
     carried_by: dict[str, list[str]] = {pid: [] for pid in order}
     for pid in order:
@@ -337,15 +354,14 @@ def panel_rows(
     notes = notes or {}
     for n, pid in enumerate(order, start=1):
         p = by_id[pid]
-        starred = unlabelled is not None and pid in unlabelled
-        lines = _entry_lines(p, carried_by[pid], starred, notes.get(pid, Note()))
+        mark = None if marks is None else marks.get(pid, "")
+        lines = wrap_entry(entry_text(p, carried_by[pid], notes.get(pid, Note())), mark)
         rows.append(entry_row(p.kind, f"{n}.", pid, lines))
     return rows
 
 
 def entry_row(piece_kind: str, number: str, pid: str, lines: tuple[str, ...]) -> Row:
-    starred = (*lines[:-1], lines[-1].removesuffix(STAR) + STAR)
-    width = ENTRY_TEXT_X + max(text_width(t, TEXT_MM, bold=(i == 0)) for i, t in enumerate(starred))
+    width = ENTRY_TEXT_X + max(text_width(t, TEXT_MM, bold=(i == 0)) for i, t in enumerate(lines))
     return Row("entry", LINE_MM * len(lines), width, piece_kind, number, pid, lines)
 
 
@@ -531,6 +547,30 @@ class PageLabel:
     anchor: tuple[float, float] | None = None  # start of the leader line, inside the piece
 
 
+class _Boxes:
+    """Axis-aligned boxes placed so far, tested against a new box all at once."""
+
+    def __init__(self) -> None:
+        self.rows: list[tuple[float, float, float, float]] = []
+        self.geoms: list[BaseGeometry] = []
+        self._arr = np.zeros((0, 4))
+
+    def add(self, b: BaseGeometry) -> None:
+        self.rows.append(b.bounds)
+        self.geoms.append(b)
+        self._arr = np.asarray(self.rows)
+
+    def near(self, bounds: tuple[float, float, float, float]) -> np.ndarray:
+        """Indices of the boxes whose bounds touch ``bounds`` (closed, as shapely's intersects)."""
+        a = self._arr
+        x0, y0, x1, y1 = bounds
+        return np.flatnonzero((a[:, 0] <= x1) & (a[:, 2] >= x0) & (a[:, 1] <= y1) & (a[:, 3] >= y0))
+
+    def hit(self, g: BaseGeometry) -> bool:
+        """Whether ``g`` intersects any box: bounds first, shapely only for those near."""
+        return any(g.intersects(self.geoms[i]) for i in self.near(g.bounds))
+
+
 def place_labels(
     polys: dict[str, BaseGeometry],
     order: Sequence[str],
@@ -547,7 +587,7 @@ def place_labels(
     from shapely.geometry import LineString, Point, box
     from shapely.ops import nearest_points, polylabel, unary_union
 
-    placed: list[BaseGeometry] = []
+    placed = _Boxes()
     labels: dict[str, PageLabel] = {}
     centres: dict[str, Point] = {}
     for pid in order:
@@ -566,16 +606,16 @@ def place_labels(
             (spot, size, b)
             for size in (LABEL_MM, MIN_TEXT_MM)
             for spot in spots
-            if geom.contains(b := label_box(spot.x, spot.y, pid, size))
-            and not any(b.intersects(o) for o in placed)
+            if geom.contains(b := label_box(spot.x, spot.y, pid, size)) and not placed.hit(b)
         )
         if (fit := next(fits, None)) is not None:
             labels[pid] = PageLabel(pid, fit[0].x, fit[0].y, fit[1])
-            placed.append(fit[2])
+            placed.add(fit[2])
 
     layer = unary_union(list(polys.values()))
     bounds = box(*area)
     leaders: list[BaseGeometry] = []
+    tree_of_leaders = _Boxes()
     for pid in order:
         if pid in labels or pid not in centres:
             continue
@@ -587,10 +627,12 @@ def place_labels(
                 a = math.tau * k / 16
                 cx, cy = centre.x + (reach + r) * math.cos(a), centre.y + (reach + r) * math.sin(a)
                 b = label_box(cx, cy, pid, LABEL_MM)
-                if not bounds.contains(b) or any(b.intersects(o) for o in placed):
+                if not bounds.contains(b) or placed.hit(b):
                     continue
                 line = LineString([centre, nearest_points(b.exterior, centre)[0]])
-                if any(line.intersects(o) for o in placed) or any(line.intersects(o) for o in leaders):
+                if placed.hit(line) or any(
+                    line.intersects(leaders[i]) for i in tree_of_leaders.near(line.bounds)
+                ):
                     continue  # a leader that crosses a label or another leader misleads
                 # Covering other pieces costs more than a longer leader line.
                 # clip_by_rect is far cheaper than a general intersection for a box.
@@ -599,6 +641,94 @@ def place_labels(
                     best = (cost, cx, cy, b, line)
         if best is not None:
             labels[pid] = PageLabel(pid, best[1], best[2], LABEL_MM, anchor=(centre.x, centre.y))
-            placed.append(best[3])
+            placed.add(best[3])
             leaders.append(best[4])
+            tree_of_leaders.add(best[4])
     return labels
+
+
+# ---------------------------------------------------------------------------------------------------
+# Detail pages: a crowded layer drawn larger, in tiles, for the ids the overview had no room for
+
+#: Zooms over the overview's scale tried for detail pages, smallest first; details are never
+#: drawn larger than MAX_DETAIL_SCALE (page mm per diagram mm).
+ZOOMS = (2.0, 3.0, 4.0, 6.0, 8.0)
+MAX_DETAIL_SCALE = 4.0
+
+
+@dataclass(frozen=True)
+class Detail:
+    name: str  # "D1", ...
+    window: tuple[float, float, float, float]  # diagram mm: x0, y0, x1, y1
+    scale: float  # page mm per diagram mm
+    origin: tuple[float, float]  # where the window's top-left corner goes on the page
+    labels: dict[str, PageLabel]  # ids of the pieces whose centre lies in the window
+
+
+def detail_tiles(
+    polys: Mapping[str, BaseGeometry],
+    order: Sequence[str],
+    missing: Sequence[str],
+    scale: float,
+    content: tuple[float, float, float, float],
+    preferred: Mapping[str, tuple[float, float] | None],
+) -> list[Detail]:
+    """Tiles of the diagram (mm) at a larger scale, each a page's ``content`` box, that label
+    the ``missing`` ids: the smallest zoom that labels them all, or else the one that labels
+    the most. Only tiles holding a missing piece's centre are kept; each names every piece
+    whose centre it holds.
+    """
+    from shapely.affinity import affine_transform
+    from shapely.geometry import box
+    from shapely.ops import polylabel
+
+    x0, y0, x1, y1 = content
+    centre = {}
+    for pid in order:
+        main = _largest_polygon(polys[pid])
+        if main is not None:
+            centre[pid] = polylabel(main, tolerance=0.05)
+    lost = [pid for pid in missing if pid in centre]
+    if not lost:
+        return []
+    # The grid starts at the pieces' top-left corner, so that its first row and column cut none.
+    bx0 = min(polys[pid].bounds[0] for pid in centre) - 1.0
+    by0 = min(polys[pid].bounds[1] for pid in centre) - 1.0
+    bx1 = max(polys[pid].bounds[2] for pid in centre) + 1.0
+    by1 = max(polys[pid].bounds[3] for pid in centre) + 1.0
+    lost_set = set(lost)
+    best: tuple[int, list[Detail]] | None = None
+    for z in ZOOMS:
+        sd = min(scale * z, MAX_DETAIL_SCALE)
+        tw, th = (x1 - x0) / sd, (y1 - y0) / sd
+        cols, rows = max(1, math.ceil((bx1 - bx0) / tw)), max(1, math.ceil((by1 - by0) / th))
+        gx, gy = bx0, by0
+        cells: dict[tuple[int, int], list[str]] = {}
+        for pid, pt in centre.items():
+            r, c = math.floor((pt.y - gy) / th), math.floor((pt.x - gx) / tw)
+            if 0 <= r < rows and 0 <= c < cols:
+                cells.setdefault((r, c), []).append(pid)
+        tiles: list[Detail] = []
+        for (r, c), ids in sorted(cells.items()):
+            if lost_set.isdisjoint(ids):
+                continue
+            # Windows end where the pieces end: a detail draws no empty page margin.
+            window = (gx + c * tw, gy + r * th, min(gx + (c + 1) * tw, bx1), min(gy + (r + 1) * th, by1))
+            frame = box(*window)
+            m = [sd, 0.0, 0.0, sd, x0 - window[0] * sd, y0 - window[1] * sd]
+            here = {pid: affine_transform(polys[pid].intersection(frame), m) for pid in ids}
+            spots = {
+                pid: None
+                if (q := preferred.get(pid)) is None
+                else (x0 + (q[0] - window[0]) * sd, y0 + (q[1] - window[1]) * sd)
+                for pid in ids
+            }
+            labels = place_labels(here, ids, spots, {}, content)
+            tiles.append(Detail(f"D{len(tiles) + 1}", window, sd, (x0, y0), labels))
+        got = sum(pid in d.labels for d in tiles for pid in lost_set)
+        if best is None or got > best[0]:
+            best = (got, tiles)
+        if got == len(lost) or sd >= MAX_DETAIL_SCALE:
+            break
+    assert best is not None
+    return best[1]

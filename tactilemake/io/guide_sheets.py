@@ -32,14 +32,12 @@ from tactilemake.io.guide import (
     title_block,
 )
 from tactilemake.io.guide_layout import (
-    ENTRY_MAX_MM,
-    ENTRY_TEXT_X,
     MARGIN_MM,
-    NOTE,
     STAR,
     TEXT_MM,
     Row,
     entry_row,
+    heading_notes,
     heading_row,
     legend_rows,
     note_row,
@@ -47,6 +45,7 @@ from tactilemake.io.guide_layout import (
     place_labels,
     polygon,
     text_width,
+    wrap_entry,
 )
 from tactilemake.io.svg import ring_d, svg_document
 
@@ -127,26 +126,21 @@ def sheet_map_svgs(
     kinds = [k for k in ("main", "support", "bent") if any(pieces[pl.id].kind == k for pl in here)]
     kinds += ["flip"] if marked else []
 
-    def entries(unlabelled: set[str] | None) -> list[Row]:
-        rows = []
+    def all_rows(marks: Mapping[str, str] | None) -> list[Row]:
+        rows = [*legend_rows(kinds), heading_row("On this sheet", heading_notes(marks), bool(kinds))]
         for pl in here:
             p = pieces[pl.id]
             kind = {"main": "", "support": " support", "bent": " bent"}[p.kind]
             text = f"{p.id}{kind}, layer {page_of.get(p.id, p.layer)}"
             text += " · flip before gluing" if p.id in marked else ""
-            lines = _wrap(text + STAR)  # as if starred, so that a star takes no more room
-            if unlabelled is not None and p.id not in unlabelled:
-                lines = (*lines[:-1], lines[-1].removesuffix(STAR))
-            rows.append(entry_row(p.kind, "", p.id, lines))
+            rows.append(
+                entry_row(p.kind, "", p.id, wrap_entry(text, None if marks is None else marks.get(p.id, "")))
+            )
         return rows
-
-    def all_rows(unlabelled: set[str] | None) -> list[Row]:
-        note = NOTE if unlabelled is None or unlabelled else ""
-        return [*legend_rows(kinds), heading_row("On this sheet", note, bool(kinds)), *entries(unlabelled)]
 
     rows = all_rows(None)
     continued = note_row("The list continues on the next page.")
-    again = heading_row("On this sheet, continued", NOTE, False)
+    again = heading_row("On this sheet, continued", heading_notes(None), False)
     (cols, panel_xy, draw, s, (ox, oy)), more = paginate(
         rows,
         content,
@@ -166,19 +160,19 @@ def sheet_map_svgs(
         xy = pieces[pl.id].label_xy
         preferred[pl.id] = None if xy is None else tuple(to_page(place(np.array([xy]), pl))[0])
     labels = place_labels(polys, [pl.id for pl in here], preferred, {}, draw)
-    unlabelled = {pl.id for pl in here if pl.id not in labels}
-    printed = {id(a): b for a, b in zip(rows, all_rows(unlabelled), strict=True)}
+    marks = {pl.id: STAR for pl in here if pl.id not in labels}
+    printed = {id(a): b for a, b in zip(rows, all_rows(marks), strict=True)}
     printed[id(continued)] = continued
-    printed[id(again)] = heading_row("On this sheet, continued", NOTE if unlabelled else "", False)
+    printed[id(again)] = heading_row("On this sheet, continued", heading_notes(marks), False)
 
     def final(page_cols: Sequence[Sequence[Row]]) -> list[list[Row]]:
         return [[printed[id(r)] for r in c] for c in page_cols]
 
     n_pages = 1 + len(more)
-    of = f" · page 1 of {n_pages}" if n_pages > 1 else ""
+    of = f"page 1 of {n_pages} · " if n_pages > 1 else ""
     sheet_box = box(0, 0, sheet.width_mm, sheet.height_mm)
     right = f"scale {scale_text(s)} · sheet {number} of {n_sheets}"
-    block, _ = title_block(page_w, heading, title, subtitle + of, right)
+    block, _ = title_block(page_w, heading, title, of + subtitle, right)
     out = [
         *block,
         '<g id="drawing">',
@@ -201,24 +195,11 @@ def sheet_map_svgs(
     meta = dict(metadata or {})
     svgs = [_page(page_w, page_h, out, f"{title}: sheet {number}", meta)]
     for k, page_cols in enumerate(more, start=2):
-        block, top = title_block(page_w, heading, title, f"pieces on this sheet · page {k} of {n_pages}", "")
+        block, top = title_block(page_w, heading, title, f"page {k} of {n_pages} · pieces on this sheet", "")
         svgs.append(
             _page(page_w, page_h, [*block, *panel_svg(final(page_cols), MARGIN_MM, top)], title, meta)
         )
     return svgs
-
-
-def _wrap(text: str) -> tuple[str, ...]:
-    words = text.split(" ")
-    if len(words) > 1 and words[1] == "*":
-        words = [f"{words[0]} *", *words[2:]]
-    lines: list[str] = []
-    for w in words:
-        if lines and text_width(f"{lines[-1]} {w}", TEXT_MM) <= ENTRY_MAX_MM - ENTRY_TEXT_X:
-            lines[-1] = f"{lines[-1]} {w}"
-        else:
-            lines.append(w)
-    return tuple(lines)
 
 
 # ---------------------------------------------------------------------------------------------------

@@ -51,14 +51,20 @@ def texts(svg, group=None):
 
 
 def listed(svg):
-    """The gluing-order list, one string per entry (numbers dropped)."""
-    return [t for t, _ in texts(svg, "panel") if re.fullmatch(r"\d+\.", t) is None][-len(PIECES) :]
+    """The gluing-order list, one string per entry (numbers dropped, wrapped lines joined)."""
+    entries: list[str] = []
+    for t, _ in texts(svg, "panel"):
+        if re.fullmatch(r"\d+\.", t):
+            entries.append("")
+        elif entries:
+            entries[-1] = f"{entries[-1]} {t}".strip()
+    return entries
 
 
 def test_a_support_from_an_earlier_layer_is_named_but_does_not_constrain_the_order():
     pieces = [Piece("2.1", rect(0, 0, 50, 50), bent=True, supports=("1s.7", "2s.1")), PIECES[2]]
     svg = page(pieces=pieces, order=["2s.1", "2.1"])
-    assert "2.1 bent: rests on 1s.7, 2s.1" in [t for t, _ in texts(svg, "panel")]
+    assert "2. 2.1 bent: rests on 1s.7, 2s.1" in " ".join(t for t, _ in texts(svg, "panel"))
 
 
 def test_a_piece_cannot_support_itself():
@@ -173,9 +179,9 @@ def test_a_long_list_continues_on_the_next_page_and_leaves_room_for_the_drawing(
         pieces=pieces,
         order=[p.id for p in pieces],
     )
-    assert len(svgs) == 2
-    entries = [t for svg in svgs for t, _ in texts(svg, "panel")]
-    ids = [t.split(" ")[0] for t in entries if re.fullmatch(r"5\.\d+( \*)?", t)]
+    assert len(svgs) == 5  # the drawing, the rest of the list, three detail pages
+    entries = [t for svg in svgs[:2] for t, _ in texts(svg, "panel")]
+    ids = [t.split(" ")[0] for t in entries if re.fullmatch(r"5\.\d+( \*| \(see D\d\))?", t)]
     assert ids == [f"5.{k}" for k in range(1, 121)]  # each once, in order, over both pages
     numbers = [t for t in entries if re.fullmatch(r"\d+\.", t)]
     assert numbers == [f"{k}." for k in range(1, 121)]
@@ -184,6 +190,14 @@ def test_a_long_list_continues_on_the_next_page_and_leaves_room_for_the_drawing(
     frame = ET.fromstring(svgs[0]).find(f".//{SVG}g[@id='drawing']/{SVG}rect")
     assert float(frame.get("width")) > 150  # mm on an A4 page, for a 200 mm wide diagram
     assert ET.fromstring(svgs[1]).find(f".//{SVG}g[@id='drawing']") is None
+    # Pieces 1.5 x 4 mm get their ids on detail pages drawn 3 times larger; the list says where.
+    detailed = {t for svg in svgs[2:] for t, _ in texts(svg, "labels")}
+    for t in entries:
+        if (m := re.fullmatch(r"(5\.\d+) \(see (D\d)\)", t)) is not None:
+            d = int(m.group(2)[1:]) + 1
+            assert m.group(1) in {t for t, _ in texts(svgs[d], "labels")}
+    starred = [t for t in entries if t.endswith(" *")]
+    assert len(detailed) >= 90 and len(starred) == 2
 
 
 def pdf_pages(pdf):
