@@ -650,9 +650,10 @@ def place_labels(
 # ---------------------------------------------------------------------------------------------------
 # Detail pages: a crowded layer drawn larger, in tiles, for the ids the overview had no room for
 
-#: Zooms over the overview's scale tried for detail pages, smallest first; details are never
-#: drawn larger than MAX_DETAIL_SCALE (page mm per diagram mm).
-ZOOMS = (2.0, 3.0, 4.0, 6.0, 8.0)
+#: Details are drawn at least DETAIL_ZOOM times the overview's scale, and larger where the
+#: missing ids need it to fit inside their pieces, but never larger than MAX_DETAIL_SCALE (page
+#: mm per diagram mm); ids that still do not fit go on leader lines or keep their star.
+DETAIL_ZOOM = 2.0
 MAX_DETAIL_SCALE = 4.0
 
 
@@ -697,38 +698,61 @@ def detail_tiles(
     bx1 = max(polys[pid].bounds[2] for pid in centre) + 1.0
     by1 = max(polys[pid].bounds[3] for pid in centre) + 1.0
     lost_set = set(lost)
-    best: tuple[int, list[Detail]] | None = None
-    for z in ZOOMS:
-        sd = min(scale * z, MAX_DETAIL_SCALE)
-        tw, th = (x1 - x0) / sd, (y1 - y0) / sd
-        cols, rows = max(1, math.ceil((bx1 - bx0) / tw)), max(1, math.ceil((by1 - by0) / th))
-        gx, gy = bx0, by0
-        cells: dict[tuple[int, int], list[str]] = {}
-        for pid, pt in centre.items():
-            r, c = math.floor((pt.y - gy) / th), math.floor((pt.x - gx) / tw)
-            if 0 <= r < rows and 0 <= c < cols:
-                cells.setdefault((r, c), []).append(pid)
-        tiles: list[Detail] = []
-        for (r, c), ids in sorted(cells.items()):
-            if lost_set.isdisjoint(ids):
-                continue
-            # Windows end where the pieces end: a detail draws no empty page margin.
-            window = (gx + c * tw, gy + r * th, min(gx + (c + 1) * tw, bx1), min(gy + (r + 1) * th, by1))
-            frame = box(*window)
-            m = [sd, 0.0, 0.0, sd, x0 - window[0] * sd, y0 - window[1] * sd]
-            here = {pid: affine_transform(polys[pid].intersection(frame), m) for pid in ids}
-            spots = {
-                pid: None
-                if (q := preferred.get(pid)) is None
-                else (x0 + (q[0] - window[0]) * sd, y0 + (q[1] - window[1]) * sd)
-                for pid in ids
-            }
-            labels = place_labels(here, ids, spots, {}, content)
-            tiles.append(Detail(f"D{len(tiles) + 1}", window, sd, (x0, y0), labels))
-        got = sum(pid in d.labels for d in tiles for pid in lost_set)
-        if best is None or got > best[0]:
-            best = (got, tiles)
-        if got == len(lost) or sd >= MAX_DETAIL_SCALE:
-            break
-    assert best is not None
-    return best[1]
+    # The scale at which each missing id's box (label_box, and 10 % to spare) fits across its
+    # piece's widest inscribed circle.
+    wanted = max(
+        1.1
+        * (text_width(pid, MIN_TEXT_MM, bold=True) + 1.0)
+        / (2 * max(_inscribed(polys[pid], centre[pid]), 1e-3))
+        for pid in lost
+    )
+    sd = min(max(scale * DETAIL_ZOOM, wanted), max(MAX_DETAIL_SCALE, scale * DETAIL_ZOOM))
+    # Tiles step by their core and show a band around it, wide enough that a piece whose centre
+    # is in the core is whole in the window.
+    big = max(max(g.bounds[2] - g.bounds[0], g.bounds[3] - g.bounds[1]) for g in polys.values())
+    band = min(0.5 * big + 1.0, 0.2 * min(x1 - x0, y1 - y0) / sd)
+    tw, th = (x1 - x0) / sd - 2 * band, (y1 - y0) / sd - 2 * band
+    cols, rows = max(1, math.ceil((bx1 - bx0) / tw)), max(1, math.ceil((by1 - by0) / th))
+    cells: dict[tuple[int, int], list[str]] = {}
+    for pid, pt in centre.items():
+        r, c = math.floor((pt.y - by0) / th), math.floor((pt.x - bx0) / tw)
+        if 0 <= r < rows and 0 <= c < cols:
+            cells.setdefault((r, c), []).append(pid)
+    tiles: list[Detail] = []
+    for (r, c), ids in sorted(cells.items()):
+        if lost_set.isdisjoint(ids):
+            continue
+        # Windows end where the pieces end: a detail draws no empty page margin.
+        window = (
+            max(bx0 + c * tw - band, bx0),
+            max(by0 + r * th - band, by0),
+            min(bx0 + (c + 1) * tw + band, bx1),
+            min(by0 + (r + 1) * th + band, by1),
+        )
+        frame = box(*window)
+        m = [sd, 0.0, 0.0, sd, x0 - window[0] * sd, y0 - window[1] * sd]
+        here = {pid: affine_transform(polys[pid].intersection(frame), m) for pid in ids}
+        spots = {
+            pid: None if (q := preferred.get(pid)) is None else _moved(q, window, sd, x0, y0) for pid in ids
+        }
+        labels = place_labels(here, ids, spots, {}, content)
+        tiles.append(Detail(f"D{len(tiles) + 1}", window, sd, (x0, y0), labels))
+    return tiles
+
+
+def _moved(
+    q: tuple[float, float], window: tuple[float, ...], sd: float, x0: float, y0: float
+) -> tuple[float, float]:
+    return (x0 + (q[0] - window[0]) * sd, y0 + (q[1] - window[1]) * sd)
+
+
+def _inscribed(geom: BaseGeometry, centre: Point) -> float:
+    """Radius of the circle about ``centre`` (a pole of inaccessibility) inside ``geom``."""
+    main = _largest_polygon(geom)
+    return (
+        0.0
+        if main is None
+        else float(main.exterior.distance(centre))
+        if not main.interiors
+        else float(main.boundary.distance(centre))
+    )

@@ -57,7 +57,7 @@ def run(ctx: TaskContext, params: Params, layers: LayerSet, nesting: Nesting) ->
             metadata={**ctx.metadata(), "sheet": str(sheet.index + 1)},
         )
         for k, svg in enumerate(svgs, start=1):
-            ctx.write_text(f"guide/sheet-{sheet.index + 1:02d}{f'-{k}' if k > 1 else ''}.svg", svg)
+            ctx.write_text(f"guide/sheet-{sheet.index + 1:02d}{f'-{k:02d}' if k > 1 else ''}.svg", svg)
         pages += svgs
 
     levels = sorted(set(page.values()))
@@ -87,7 +87,7 @@ def run(ctx: TaskContext, params: Params, layers: LayerSet, nesting: Nesting) ->
             raised=raised,
         )
         for k, svg in enumerate(svgs, start=1):
-            ctx.write_text(f"guide/layer-{level:02d}{f'-{k}' if k > 1 else ''}.svg", svg)
+            ctx.write_text(f"guide/layer-{level:02d}{f'-{k:02d}' if k > 1 else ''}.svg", svg)
         pages += svgs
         if params.templates and level > 0:  # layer 0 is the base board itself
             tiles = template_svgs(

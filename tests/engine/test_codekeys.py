@@ -52,7 +52,7 @@ def rebuilt(cli, project) -> list[str]:
 @pytest.mark.parametrize(
     ("file", "reruns"),
     [
-        ("stages/nesting.py", ["t:nest", "t:sheets", "t:manifest"]),
+        ("stages/nesting.py", ["t:nest", "t:sheets", "t:guide", "t:manifest"]),
         ("io/guide_layout.py", ["t:guide"]),
         ("stages/areas.py", TASKS),
         ("core/artifacts.py", TASKS),

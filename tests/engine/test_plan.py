@@ -36,7 +36,7 @@ def test_one_output_is_one_task_per_recipe_stage_upstream_first(project):
         "t:relief": ("t:areas", "t:heights"),
         "t:layers": ("t:areas", "t:heights", "t:relief"),
         "t:layer-svgs": ("t:layers",),
-        "t:guide": ("t:layers",),
+        "t:guide": ("t:layers", "t:nest"),
         "t:preview": ("t:relief",),
         "t:nest": ("t:layers",),
         "t:sheets": ("t:layers", "t:nest"),
@@ -119,7 +119,7 @@ def test_planning_runs_nothing(project):
         (
             "kind: layered-depth-diagram",
             "kind: layered-depth-diagram\n    kerf_mm: 0.3",
-            ["t:nest", "t:sheets", "t:manifest"],
+            ["t:nest", "t:sheets", "t:guide", "t:manifest"],
         ),
         (
             "kind: layered-depth-diagram",

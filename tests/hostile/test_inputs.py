@@ -5,6 +5,7 @@ with bounded memory; never a traceback, never a broken file called built."""
 from __future__ import annotations
 
 import os
+import re
 import struct
 import time
 import zlib
@@ -181,11 +182,10 @@ def test_a_stage_that_hits_a_bug_reports_one_line_and_logs_the_traceback(cli, pr
     assert "KeyError: 'oops'" in (project.root / "out" / ".tactilemake-errors.log").read_text()
 
 
-def test_a_layer_too_crowded_for_a_guide_page_is_a_clear_error(tmp_path):
+def test_a_layer_too_crowded_for_one_guide_page_continues_on_more_pages(tmp_path):
     import numpy as np
 
-    from tactilemake.core.artifacts import LayerSet, Piece
-    from tactilemake.core.errors import StageError
+    from tactilemake.core.artifacts import LayerSet, Nesting, Piece, Placement, Sheet
     from tactilemake.tasks import guide
     from tactilemake.tasks.base import Job, TaskContext
 
@@ -194,6 +194,11 @@ def test_a_layer_too_crowded_for_a_guide_page_is_a_clear_error(tmp_path):
 
     pieces = tuple(Piece(f"0.{k}", rect(2 * k % 190, 5 * (k // 95)), number=k) for k in range(1, 241))
     layers = LayerSet(200.0, 100.0, pieces, tuple(p.id for p in pieces))
+    placements = tuple(
+        Placement(p.id, 0, 0.0, 10.0 + 19 * (k % 30) - p.outer[0, 0], 10.0 + 40 * (k // 30) - p.outer[0, 1])
+        for k, p in enumerate(pieces)
+    )
+    nesting = Nesting((Sheet(0, 600.0, 400.0, placements, 0.01, False),), 0.01, (), 2.2, 5.0, (600.0, 400.0))
     job = Job(
         "t:guide",
         "guide",
@@ -207,10 +212,18 @@ def test_a_layer_too_crowded_for_a_guide_page_is_a_clear_error(tmp_path):
         str(tmp_path),
         "k",
     )
-    with pytest.raises(StageError) as err:
-        guide.run(TaskContext(job, "key"), guide.Params(), layers)
-    assert str(err.value) == (
-        "t:guide: layer 0 (240 pieces) does not fit a 297 x 210 mm guide page (page_mm (297.0, 210.0) leaves "
-        "no room for the drawing beside a list of 240 pieces); use a larger page_width_mm and page_height_mm"
-    )
-    assert not list(tmp_path.iterdir()), "nothing is written for a guide that cannot be made"
+    guide.run(TaskContext(job, "key"), guide.Params(), layers, nesting)
+    # The layer: its drawing, a page more of the list, four detail pages; the sheet map: its
+    # drawing and two pages more of its list. All of them in the PDF.
+    assert sorted(p.name for p in (tmp_path / "guide").iterdir()) == [
+        "layer-00-02.svg",
+        "layer-00-03.svg",
+        "layer-00-04.svg",
+        "layer-00-05.svg",
+        "layer-00-06.svg",
+        "layer-00.svg",
+        "sheet-01-02.svg",
+        "sheet-01-03.svg",
+        "sheet-01.svg",
+    ]
+    assert len(re.findall(rb"/Type\s*/Page(?!s)", (tmp_path / "guide.pdf").read_bytes())) == 9

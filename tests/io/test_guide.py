@@ -179,7 +179,7 @@ def test_a_long_list_continues_on_the_next_page_and_leaves_room_for_the_drawing(
         pieces=pieces,
         order=[p.id for p in pieces],
     )
-    assert len(svgs) == 5  # the drawing, the rest of the list, three detail pages
+    assert len(svgs) == 6  # the drawing, the rest of the list, four detail pages
     entries = [t for svg in svgs[:2] for t, _ in texts(svg, "panel")]
     ids = [t.split(" ")[0] for t in entries if re.fullmatch(r"5\.\d+( \*| \(see D\d\))?", t)]
     assert ids == [f"5.{k}" for k in range(1, 121)]  # each once, in order, over both pages
@@ -197,7 +197,7 @@ def test_a_long_list_continues_on_the_next_page_and_leaves_room_for_the_drawing(
             d = int(m.group(2)[1:]) + 1
             assert m.group(1) in {t for t, _ in texts(svgs[d], "labels")}
     starred = [t for t in entries if t.endswith(" *")]
-    assert len(detailed) >= 90 and len(starred) == 2
+    assert len(detailed) >= 90 and len(starred) == 1
 
 
 def pdf_pages(pdf):

@@ -156,7 +156,7 @@ def test_a_layer_of_250_pieces_on_a4_continues_over_pages_and_never_fails():
         pieces=pieces,
         order=[p.id for p in pieces],
     )
-    assert len(svgs) == 4  # the drawing, the rest of the list, two detail pages
+    assert len(svgs) == 6  # the drawing, the rest of the list, four detail pages
     lists = svgs[:2]
     entries = [t for svg in lists for t, _ in texts(svg, "panel")]
     listed = [t.split(" ")[0] for t in entries if re.fullmatch(ENTRY, t)]
@@ -179,9 +179,9 @@ def test_a_layer_of_250_pieces_on_a4_continues_over_pages_and_never_fails():
     alone = min(277 / 300, (210 - 10 - 33.4) / 400)  # the drawing alone on the page's content box
     assert float(frame.get("height")) / 400 >= MIN_DRAW_SHARE * alone
     titles = [" ".join(t for t, _ in texts(svg, "title")) for svg in svgs]
-    assert [re.search(r"page \d of \d", t).group() for t in titles] == [f"page {k} of 4" for k in range(1, 5)]
+    assert [re.search(r"page \d of \d", t).group() for t in titles] == [f"page {k} of 6" for k in range(1, 7)]
     assert "entries 97–250" in titles[1]
-    assert "Layer 3 · D1" in titles[2] and "scale 1 : 1.02" in titles[2]
+    assert "Layer 3 · D1" in titles[2] and "scale 1 : 1.02" in titles[2] and "Layer 3 · D4" in titles[5]
     for svg in lists:
         assert min(size for _, size in texts(svg, "panel")) >= MIN_TEXT_MM
         # No column runs past the margin: every entry starts at least a column's width from the edge.
@@ -203,11 +203,10 @@ def test_a_crowded_layer_on_the_smallest_page_still_makes_pages():
         order=[p.id for p in pieces],
         page_mm=(100.0, 100.0),
     )
-    listed = [
-        t.split(" ")[0] for svg in svgs for t, _ in texts(svg, "panel") if re.fullmatch(r"3\.\d+( \*)?", t)
-    ]
+    listed = [t.split(" ")[0] for svg in svgs for t, _ in texts(svg, "panel") if re.fullmatch(ENTRY, t)]
     assert listed == [p.id for p in pieces]
-    assert len(svgs) == 13
+    assert len(svgs) == 14  # the drawing alone, six pages of the list, seven detail pages
+    assert [len(texts(svg, "panel")) > 0 for svg in svgs] == [False] + [True] * 6 + [False] * 7
     # The first page holds the drawing alone: the legend starts the list on the next page.
     assert texts(svgs[0], "panel") == []
     assert texts(svgs[1], "panel")[0][0] == "Flat piece"
