@@ -48,6 +48,8 @@ LEGEND = {
 #: A drawing on the first page of a layer is drawn at least this share of the scale it would
 #: have alone on the page; a list that would shrink it more continues on the next page.
 MIN_DRAW_SHARE = 0.6
+#: The same for a sheet map, whose drawing is how a piece on a cut sheet is found.
+SHEET_DRAW_SHARE = 0.8
 
 
 def check_pieces(pieces: Sequence[Piece], name: str) -> None:
@@ -287,16 +289,17 @@ def entry_text(p: Piece, carried_by: Sequence[str], note: Note) -> str:
     return text
 
 
-def wrap_entry(text: str, mark: str | None) -> tuple[str, ...]:
-    """An entry's lines at most ENTRY_MAX_MM wide; ``mark`` None lays out for the widest mark."""
+def wrap_entry(text: str, mark: str | None, worst: str = WORST) -> tuple[str, ...]:
+    """An entry's lines at most ENTRY_MAX_MM wide; ``mark`` None lays out for the widest mark,
+    ``worst`` (a list without detail pages has only stars)."""
     lines: list[str] = []
-    for w in (text + WORST).split(" "):
+    for w in (text + worst).split(" "):
         if lines and text_width(f"{lines[-1]} {w}", TEXT_MM) <= ENTRY_MAX_MM - ENTRY_TEXT_X:
             lines[-1] = f"{lines[-1]} {w}"
         else:
             lines.append(w)
     if mark is not None:
-        lines[-1] = lines[-1].removesuffix(WORST) + mark
+        lines[-1] = lines[-1].removesuffix(worst) + mark
     return tuple(line.replace("\u00a0", " ") for line in lines)
 
 
@@ -314,10 +317,10 @@ def heading_row(title: str, notes: Sequence[str], after_legend: bool) -> Row:
     return Row("heading", height, width, lines=(title, *notes))
 
 
-def heading_notes(marks: Mapping[str, str] | None) -> tuple[str, ...]:
-    """The notes that explain the marks in a list (both, for the widest layout)."""
+def heading_notes(marks: Mapping[str, str] | None, *, details: bool = True) -> tuple[str, ...]:
+    """The notes that explain the marks in a list (all of them, for the widest layout)."""
     if marks is None:
-        return (NOTE, SEE_NOTE)
+        return (NOTE, SEE_NOTE) if details else (NOTE,)
     star = STAR.replace("\u00a0", " ")
     return (NOTE,) * (star in marks.values() or STAR in marks.values()) + (SEE_NOTE,) * any(
         "(see" in m for m in marks.values()
@@ -458,8 +461,9 @@ def paginate(
     prefer_side: bool,
     continued: Row,
     heading: Row,
+    min_share: float = MIN_DRAW_SHARE,
 ) -> Pages:
-    """The drawing with as much of the list as leaves it at least MIN_DRAW_SHARE of its
+    """The drawing with as much of the list as leaves it at least ``min_share`` of its
     scale alone on the page; the rest of the list on further pages, in columns.
 
     ``continued`` ends the first page's list when entries are left over; ``heading`` starts
@@ -478,7 +482,7 @@ def paginate(
 
     def first(k: int) -> Layout | None:
         lay = layout(part(k), content, width_mm, height_mm, prefer_side=prefer_side)
-        return lay if lay is not None and lay.scale >= MIN_DRAW_SHARE * alone.scale else None
+        return lay if lay is not None and lay.scale >= min_share * alone.scale else None
 
     k, best = len(entries), first(len(entries))
     if best is None:

@@ -33,6 +33,7 @@ from tactilemake.io.guide import (
 )
 from tactilemake.io.guide_layout import (
     MARGIN_MM,
+    SHEET_DRAW_SHARE,
     STAR,
     TEXT_MM,
     Row,
@@ -127,20 +128,25 @@ def sheet_map_svgs(
     kinds += ["flip"] if marked else []
 
     def all_rows(marks: Mapping[str, str] | None) -> list[Row]:
-        rows = [*legend_rows(kinds), heading_row("On this sheet", heading_notes(marks), bool(kinds))]
+        rows = [
+            *legend_rows(kinds),
+            heading_row("On this sheet", heading_notes(marks, details=False), bool(kinds)),
+        ]
         for pl in here:
             p = pieces[pl.id]
             kind = {"main": "", "support": " support", "bent": " bent"}[p.kind]
             text = f"{p.id}{kind}, layer {page_of.get(p.id, p.layer)}"
             text += " · flip before gluing" if p.id in marked else ""
             rows.append(
-                entry_row(p.kind, "", p.id, wrap_entry(text, None if marks is None else marks.get(p.id, "")))
+                entry_row(
+                    p.kind, "", p.id, wrap_entry(text, None if marks is None else marks.get(p.id, ""), STAR)
+                )
             )
         return rows
 
     rows = all_rows(None)
     continued = note_row("The list continues on the next page.")
-    again = heading_row("On this sheet, continued", heading_notes(None), False)
+    again = heading_row("On this sheet, continued", heading_notes(None, details=False), False)
     (cols, panel_xy, draw, s, (ox, oy)), more = paginate(
         rows,
         content,
@@ -149,6 +155,7 @@ def sheet_map_svgs(
         prefer_side=page_w >= page_h,
         continued=continued,
         heading=again,
+        min_share=SHEET_DRAW_SHARE,
     )
 
     def to_page(ring: np.ndarray) -> np.ndarray:
@@ -163,7 +170,7 @@ def sheet_map_svgs(
     marks = {pl.id: STAR for pl in here if pl.id not in labels}
     printed = {id(a): b for a, b in zip(rows, all_rows(marks), strict=True)}
     printed[id(continued)] = continued
-    printed[id(again)] = heading_row("On this sheet, continued", heading_notes(marks), False)
+    printed[id(again)] = heading_row("On this sheet, continued", heading_notes(marks, details=False), False)
 
     def final(page_cols: Sequence[Sequence[Row]]) -> list[list[Row]]:
         return [[printed[id(r)] for r in c] for c in page_cols]

@@ -213,7 +213,7 @@ def test_a_layer_too_crowded_for_one_guide_page_continues_on_more_pages(tmp_path
         "k",
     )
     guide.run(TaskContext(job, "key"), guide.Params(), layers, nesting)
-    # The layer: its drawing, a page more of the list, four detail pages; the sheet map: its
+    # The layer: its drawing, a page more of the list, five detail pages; the sheet map: its
     # drawing and two pages more of its list. All of them in the PDF.
     assert sorted(p.name for p in (tmp_path / "guide").iterdir()) == [
         "layer-00-02.svg",
@@ -221,9 +221,10 @@ def test_a_layer_too_crowded_for_one_guide_page_continues_on_more_pages(tmp_path
         "layer-00-04.svg",
         "layer-00-05.svg",
         "layer-00-06.svg",
+        "layer-00-07.svg",
         "layer-00.svg",
         "sheet-01-02.svg",
         "sheet-01-03.svg",
         "sheet-01.svg",
     ]
-    assert len(re.findall(rb"/Type\s*/Page(?!s)", (tmp_path / "guide.pdf").read_bytes())) == 9
+    assert len(re.findall(rb"/Type\s*/Page(?!s)", (tmp_path / "guide.pdf").read_bytes())) == 10
