@@ -95,7 +95,8 @@ def test_build_writes_every_output(built):
         "layer-00s.svg",  # the support layer under the raised sheets
         "layer-01.svg",
     ]
-    assert sorted(p.name for p in (out / "guide").glob("layer-*.svg")) == ["layer-00.svg", "layer-01.svg"]
+    # Sheet 0.1 bends up over the flat pieces of layer 1, which are glued first: one page.
+    assert sorted(p.name for p in (out / "guide").glob("layer-*.svg")) == ["layer-00.svg"]
     assert (out / "guide.pdf").read_bytes()[:5] == b"%PDF-"
     assert (out / "preview.png").is_file()
     root = ET.parse(out / "layers" / "layer-00s.svg").getroot()

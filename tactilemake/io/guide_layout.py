@@ -282,6 +282,8 @@ def entry_text(p: Piece, carried_by: Sequence[str], note: Note) -> str:
             text += f" under {_ids(carried_by)}"
         if note.on:
             text += f", on {_ids(note.on)}"
+    elif carried_by:  # a flat piece of a higher layer that a bent sheet rests on
+        text = f"{p.id} under {_ids(carried_by)}"
     else:
         text = p.id
     if note.flip:

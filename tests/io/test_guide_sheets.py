@@ -41,7 +41,8 @@ def texts(svg, group):
 
 
 def sheet_map():
-    (svg,) = sheet_map_svgs(
+    """The map's pages: the drawing and legend, then the list (beside, it would shrink the drawing)."""
+    return sheet_map_svgs(
         title="T",
         sheet=SHEET,
         n_sheets=2,
@@ -49,11 +50,13 @@ def sheet_map():
         order=["1.1", "2s.1", "2.1"],
         page_of={"1.1": 1, "2.1": 2, "2s.1": 2},
     )
-    return svg
 
 
 def test_a_sheet_map_draws_each_piece_where_it_is_cut_with_its_id():
-    svg = sheet_map()
+    svg, more = sheet_map()
+    # Beside the drawing only the legend: the list would shrink it, and continues overleaf.
+    assert [t for t, _ in texts(svg, "panel")][-1] == "The list continues on the next page."
+    assert "page 2 of 2" in " ".join(t for t, _ in texts(more, "title"))
     root = ET.fromstring(svg)
     sheet_path = root.find(f".//{SVG}g[@id='drawing']/{SVG}path")
     corners = np.array(
@@ -75,8 +78,8 @@ def test_a_sheet_map_draws_each_piece_where_it_is_cut_with_its_id():
 
 
 def test_a_mirrored_piece_is_marked_flip_before_gluing_on_the_sheet_map():
-    svg = sheet_map()
-    listed = " ".join(t for t, _ in texts(svg, "panel"))
+    svg, more = sheet_map()
+    listed = " ".join(t for t, _ in texts(more, "panel"))
     assert "2.1, layer 2 · flip before gluing" in listed
     assert "2s.1 support, layer 2" in listed and "1.1, layer 1" in listed
     assert listed.index("1.1, layer 1") < listed.index("2s.1") < listed.index("2.1, layer 2")  # gluing order

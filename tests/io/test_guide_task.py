@@ -60,7 +60,7 @@ def pdf_pages(path):
     return len(re.findall(rb"/Type\s*/Page(?!s)", path.read_bytes()))
 
 
-def test_the_guide_has_a_map_per_sheet_then_a_page_per_layer(tmp_path):
+def test_the_guide_has_a_map_per_sheet_then_pages_per_layer(tmp_path):
     files = run(tmp_path)
     assert files == [
         "guide.pdf",
@@ -68,9 +68,10 @@ def test_the_guide_has_a_map_per_sheet_then_a_page_per_layer(tmp_path):
         "guide/layer-01.svg",
         "guide/layer-02.svg",
         "guide/sheet-01.svg",
+        "guide/sheet-02-02.svg",  # the list of sheet 2 beside its drawing would shrink it
         "guide/sheet-02.svg",
     ]
-    assert pdf_pages(tmp_path / "guide.pdf") == 5
+    assert pdf_pages(tmp_path / "guide.pdf") == 6
     # The bent sheet 1.1 and its support 2s.1 (of layer 2) are both on layer 1's page.
     page = (tmp_path / "guide/layer-01.svg").read_text()
     assert 'data-id="2s.1"' in page and 'data-id="1.1"' in page

@@ -74,7 +74,7 @@ def test_outputs_take_the_recipe_values(project):
         },
         "sheets": {"cut_stroke_mm": 0.01, "engrave_stroke_mm": 0.2},
         "layer-svgs": {"cut_stroke_mm": 0.01, "engrave_stroke_mm": 0.2},
-        "guide": {"page_width_mm": 297.0, "page_height_mm": 210.0},
+        "guide": {"page_width_mm": 297.0, "page_height_mm": 210.0, "templates": False},
         "preview": {"preview_px": 2000},
         "manifest": {"layer_mm": 1.0},
     }
