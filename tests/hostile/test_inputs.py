@@ -206,7 +206,7 @@ def test_a_layer_too_crowded_for_one_guide_page_continues_on_more_pages(tmp_path
         "specs/t.yaml",
         {},
         guide.Params(),
-        {"title": "T"},
+        {"title": "T", "artist": None, "year": None},
         (),
         (),
         str(tmp_path),

@@ -50,7 +50,19 @@ NESTING = Nesting(
 
 def run(tmp_path, layers=None, **params):
     p = guide.Params(**params)
-    job = Job("t:guide", "guide", "t", "specs/t.yaml", {}, p, {"title": "T"}, (), (), str(tmp_path), "k")
+    job = Job(
+        "t:guide",
+        "guide",
+        "t",
+        "specs/t.yaml",
+        {},
+        p,
+        {"title": "T", "artist": None, "year": None},
+        (),
+        (),
+        str(tmp_path),
+        "k",
+    )
     ctx = TaskContext(job, "key")
     guide.run(ctx, p, layers or LayerSet(200.0, 100.0, PIECES, ORDER), NESTING)
     return sorted(str(f.relative_to(tmp_path)) for f in tmp_path.rglob("*") if f.is_file())
