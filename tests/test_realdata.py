@@ -83,7 +83,8 @@ def built(tmp_path_factory):
     depth = "".join(f'  - "{d}"\n' for d in DEPTH)
     (root / "specs" / "t.yaml").write_text(
         f"title: Two statues (BSDS500 24077)\npixel_mm: {PIXEL_MM}\nsource:\n  edges: {EDGES.name}\n"
-        f"areas:\n{areas}depth:\n{depth}outputs:\n  - kind: layered-depth-diagram\n"
+        # Every feature kept (min_feature_mm: 0): the layers must be exactly the level sets.
+        f"areas:\n{areas}depth:\n{depth}outputs:\n  - kind: layered-depth-diagram\n    min_feature_mm: 0\n"
     )
     from tactilemake.cli import main
 

@@ -157,7 +157,14 @@ def test_every_output_of_a_build_carries_title_artist_and_year(cli, tmp_path):
     svgs = (
         sorted(out.glob("layers/*.svg")) + sorted(out.glob("sheets/*.svg")) + sorted(out.glob("guide/*.svg"))
     )
-    assert len(svgs) == 3 + 1 + 3
+    # Three layers, one cut sheet; the guide's three layer pages and its sheet map (two pages).
+    assert [p.name for p in svgs] == [
+        *(f"layer-{i:02d}.svg" for i in range(3)),
+        "sheet-01.svg",
+        *(f"layer-{i:02d}.svg" for i in range(3)),
+        "sheet-01-02.svg",
+        "sheet-01.svg",
+    ]
     for svg in svgs:
         meta = read_metadata(svg.read_bytes())
         assert {k: meta[k] for k in work} == work, svg

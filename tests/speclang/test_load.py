@@ -62,7 +62,7 @@ def test_outputs_take_the_recipe_values(project):
         "areas": {"merge_below_mm2": 2.0},
         "heights": {},
         "relief": {},
-        "layers": {"simplify_mm": 0.05, "label_mm": 4.0},
+        "layers": {"simplify_mm": 0.05, "label_mm": 4.0, "layer_mm": 1.0, "min_feature_mm": None},
         "nest": {
             "sheet_width_mm": 600.0,
             "sheet_height_mm": 400.0,
