@@ -9,8 +9,8 @@ import traceback
 from pathlib import Path
 from typing import Any
 
-from tactilemake.core.artifact import ArtifactError
-from tactilemake.core.digest import file_digest
+from tactilemake.core.artifact import Artifact, ArtifactError
+from tactilemake.core.digest import digest
 from tactilemake.core.errors import InputProblem, SpecError, StageError, TactileError
 from tactilemake.engine import paths, receipts
 from tactilemake.speclang.yamlfile import nearest_line
@@ -58,8 +58,11 @@ def run_job(job: Job) -> Any:
 def _run(job: Job) -> dict[str, Any] | None:
     stage = catalog()[job.stage]
     project, out = Path(job.project), Path(job.out)
+    # The digests of the very files read, taken before loading them: a file changed in between
+    # makes the receipt disagree with it, and the next build runs the task again.
+    read = receipts.input_digests(project, job.reads)
     inputs = [kind.load(Path(folder)) for kind, folder in zip(stage.READS, job.inputs, strict=True)]
-    key = job.key([a.key for a in inputs], [file_digest(Path(f)) for f in job.files])
+    key = job.key(read)
     receipt = Path(job.receipt)
     before = receipts.read(receipt)
     pending: list[Path] = [out / f for f in stage.MAKES.files()] if stage.MAKES is not None else []
@@ -72,13 +75,16 @@ def _run(job: Job) -> dict[str, Any] | None:
     ctx = TaskContext(job, key, before_write=record)
     made = stage.run(ctx, job.params, *inputs)
     if made is not None:
-        dataclasses.replace(made, key=key).save(out)
+        # The artifact records its content key, not the inputs hash: the same data saves the
+        # same bytes, whatever configuration upstream made it, so the tasks after it can be
+        # up to date (early cutoff). The inputs hash is in the receipt.
+        dataclasses.replace(made, key=content_key(made)).save(out)
         written = [out / f for f in made.files()]
     else:
         written = [out / f for f in ctx.written]
     if before is not None:  # fewer layers or sheets now: what this task wrote before goes
         receipts.forget_files(project, before, keep=set(written))
-    receipts.write(receipt, project, job.task, job.config_key, key, written)
+    receipts.write(receipt, project, job.task, job.config_key, key, written, read)
     remarks = list(ctx.remarks)
     for folder in (t for t in stage.TARGETS if t.endswith("/")):
         strays = sorted(p.name for p in (out / folder).glob("*") if p not in written and not p.is_dir())
@@ -94,6 +100,20 @@ def _run(job: Job) -> dict[str, Any] | None:
     if remarks:
         return {"warnings": [f"{kind}: {job.spec_file}: {text}" for kind, text in remarks]}
     return None
+
+
+def content_key(made: Artifact) -> str:
+    """sha256 of what an artifact holds: its type, schema, JSON fields and arrays (dtype, shape
+    and bytes). Equal keys, equal data."""
+    import hashlib
+
+    import numpy as np
+
+    arrays = {}
+    for name in made.arrays:
+        a = np.ascontiguousarray(getattr(made, name))
+        arrays[name] = [a.dtype.str, list(a.shape), hashlib.sha256(a.data).hexdigest()]
+    return digest([type(made).__name__, made.schema, made.to_json(), arrays])
 
 
 def describe_os_error(exc: OSError) -> str:

@@ -1,10 +1,14 @@
 """Spec + recipes -> doit tasks. Nothing runs while planning.
 
 One task per stage instance: a stage that two outputs of a spec share (same parameters, same
-upstream) is planned once. Each read of a stage is wired to the step of the recipe before it
-that makes that artifact type. A task's up-to-date key hashes only the spec values and the
-parameters that stage reads, its own code (see :mod:`tactilemake.engine.codekeys`) and its
-upstream keys.
+upstream tasks) is planned once. Each read of a stage is wired to the step of the recipe before
+it that makes that artifact type. A task's configuration key hashes only what the task itself
+is given: the spec values and the parameters that stage reads, its own code (see
+:mod:`tactilemake.engine.codekeys`), the names of its input files and its output folder, and
+never the configuration of the tasks upstream. What it reads enters by content, when doit asks
+whether the task is up to date: the receipt of its last run must list the very digests of the
+files it reads now. So an upstream task that reruns and writes the same bytes (a redundant depth
+relation, a seed moved within its area) leaves everything after it up to date: early cutoff.
 """
 
 from __future__ import annotations
@@ -60,13 +64,17 @@ def plan_spec(spec: SpecFile, recipes: RecipeSet) -> list[PlannedTask]:
                 "values": values,
                 # Project-relative, so a moved or cloned project keeps its keys (contents are hashed).
                 "files": [os.path.relpath(p, project) for p in files],
-                "upstream": [t.job.config_key for t in upstream],
+                # A writer's files name its output and its kind (the manifest records it).
                 "output": output.folder if writer else None,
+                "kind": output.kind if writer else None,
             }
             key = digest(config)
-            if key in by_config:
+            # Shared only if it also reads the same tasks' artifacts: one configuration reading
+            # two different areas maps is two tasks.
+            same = digest([key, [t.name for t in upstream]])
+            if same in by_config:
                 if info.MAKES is not None:
-                    made.append((info.MAKES, by_config[key]))
+                    made.append((info.MAKES, by_config[same]))
                 continue
             name = f"{spec.name}:{info.NAME}"
             variant = None
@@ -74,6 +82,7 @@ def plan_spec(spec: SpecFile, recipes: RecipeSet) -> list[PlannedTask]:
                 variant = output.folder
                 name = f"{name}@{variant}"
             names.add(name)
+            receipt = receipts.receipt_path(project, spec.name, name)
             folder = (
                 paths.output_dir(project, spec.name, output.folder)
                 if writer
@@ -95,7 +104,13 @@ def plan_spec(spec: SpecFile, recipes: RecipeSet) -> list[PlannedTask]:
                 kind=output.kind,
                 drawing_field=drawing_field,
                 project=str(project),
-                receipt=str(receipts.receipt_path(project, spec.name, name)),
+                receipt=str(receipt),
+                reads=tuple((f, "") for f in files)
+                + tuple(
+                    (str(Path(t.job.out) / f), t.job.receipt)
+                    for kind, t in zip(info.READS, upstream, strict=True)
+                    for f in kind.files()
+                ),
             )
             targets = info.TARGETS if writer else info.MAKES.files()  # type: ignore[union-attr]
             upstream_files = [f for t in upstream for f in t.targets if not f.endswith("/")]
@@ -107,7 +122,7 @@ def plan_spec(spec: SpecFile, recipes: RecipeSet) -> list[PlannedTask]:
                 upstream=tuple(t.name for t in upstream),
                 doc=info.DOC,
             )
-            by_config[key] = task
+            by_config[same] = task
             if info.MAKES is not None:
                 made.append((info.MAKES, task))
             tasks.append(task)
@@ -115,12 +130,28 @@ def plan_spec(spec: SpecFile, recipes: RecipeSet) -> list[PlannedTask]:
 
 
 def _receipt_holds(task: Any, values: dict[str, Any], job: Job) -> bool:
-    """doit uptodate check: what the task last wrote is there, unchanged, made by this configuration."""
-    return receipts.holds(Path(job.receipt), Path(job.project), job.config_key)
+    """doit uptodate check: the task's last run had this configuration and read exactly the
+    bytes it would read now, and what it wrote is there, unchanged.
+
+    doit asks this only once the upstream tasks are done, so their artifacts are those of this
+    build; their digests come from the upstream receipts (see ``receipts.input_digests``)."""
+    from tactilemake.core.artifact import ArtifactError
+
+    project = Path(job.project)
+    try:
+        inputs = receipts.input_digests(project, job.reads, from_receipts=True)
+    except (OSError, ArtifactError):  # an input is gone: the run says which
+        return False
+    return receipts.holds(Path(job.receipt), project, job.config_key, inputs)
 
 
 def to_doit(task: PlannedTask) -> dict[str, Any]:
-    """The doit task dict for a planned task."""
+    """The doit task dict for a planned task.
+
+    doit's file dependencies are the spec's input files only; upstream artifacts are ordered by
+    ``task_dep`` and compared by the receipt check, by content, whatever doit's own state (saved
+    only when its run ends) says about them.
+    """
     from doit.tools import config_changed
 
     from tactilemake.engine.execute import run_job
@@ -128,7 +159,8 @@ def to_doit(task: PlannedTask) -> dict[str, Any]:
     return {
         "basename": task.name,
         "actions": [(run_job, [task.job])],
-        "file_dep": list(task.file_dep),
+        "file_dep": list(task.job.files),
+        "task_dep": list(task.upstream),
         "targets": [t.rstrip("/") for t in task.targets],
         "uptodate": [config_changed(task.job.config_key), (_receipt_holds, [task.job])],
         "doc": task.doc,

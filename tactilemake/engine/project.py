@@ -141,7 +141,7 @@ def source_remarks(project: Path, tasks: list[PlannedTask]) -> list[Remark]:
     otherwise the stage runs here, in memory, and what it makes is dropped. Nothing is written.
     A problem only the run finds is raised as the :class:`SpecError` a build would report.
     """
-    from tactilemake.core.digest import file_digest
+    from tactilemake.engine.receipts import input_digests
     from tactilemake.engine.remarks import Records
     from tactilemake.speclang.yamlfile import nearest_line
     from tactilemake.tasks.base import TaskContext
@@ -153,7 +153,7 @@ def source_remarks(project: Path, tasks: list[PlannedTask]) -> list[Remark]:
         job, stage = task.job, stages[task.job.stage]
         if stage.READS or stage.MAKES is None:
             continue
-        key = job.key([], [file_digest(Path(f)) for f in job.files])
+        key = job.key(input_digests(project, job.reads))  # as run_job computes it
         said = records.said(job.spec, task.name, [job.config_key, key])
         if said is None:
             ctx = TaskContext(job, key)

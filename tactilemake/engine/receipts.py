@@ -1,11 +1,13 @@
 """Receipts: what each task last wrote, by content digest, and the only files a build deletes.
 
 When a task succeeds it writes ``out/<spec>/.build/receipts/<task>.json`` last: its
-configuration key, its inputs hash and the sha256 of every file it wrote. A task is up to date
-only if its receipt names its current configuration and every file there still has the digest
-recorded; so a build killed after some tasks ran, a hand-edited manifest, a truncated PDF or a
-damaged intermediate is rebuilt, never called up to date. A build deletes only files that a
-receipt lists, never through a symbolic link, and refuses to write into a linked folder.
+configuration key, its inputs hash, the sha256 of every file it read and of every file it
+wrote. A task is up to date only if its receipt names its current configuration, every file
+it reads has the digest recorded (so an upstream task that reran and wrote the same bytes
+leaves it up to date: early cutoff) and every file it wrote still has the digest recorded; so a
+build killed after some tasks ran, a hand-edited manifest, a truncated PDF or a damaged
+intermediate is rebuilt, never called up to date. A build deletes only files that a receipt
+lists, never through a symbolic link, and refuses to write into a linked folder.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from collections.abc import Collection
 from pathlib import Path
 from typing import Any
 
+from tactilemake.core.artifact import ArtifactError
 from tactilemake.core.digest import file_digest
 from tactilemake.core.errors import TactileError
 from tactilemake.core.files import write_text
@@ -40,14 +43,18 @@ def read(path: Path) -> dict[str, Any] | None:
         and isinstance(data.get("files"), dict)
         and isinstance(data.get("config"), str)
         and isinstance(data.get("pending", []), list)
+        and isinstance(data.get("inputs", {}), dict)
     )
     return data if ok else None
 
 
-def write(path: Path, project: Path, task: str, config: str, key: str, files: list[Path]) -> None:
+def write(
+    path: Path, project: Path, task: str, config: str, key: str, files: list[Path], inputs: dict[str, str]
+) -> None:
+    """The receipt of a task that succeeded; ``inputs`` are the digests of the files it read."""
     digests = {str(f.relative_to(project)): file_digest(f) for f in sorted(set(files))}
-    text = json.dumps({"task": task, "config": config, "key": key, "files": digests}, indent=1)
-    write_text(path, text + "\n")
+    data = {"task": task, "config": config, "key": key, "inputs": inputs, "files": digests}
+    write_text(path, json.dumps(data, indent=1) + "\n")
 
 
 def write_pending(path: Path, before: dict[str, Any] | None, pending: list[Path], project: Path) -> None:
@@ -60,10 +67,45 @@ def write_pending(path: Path, before: dict[str, Any] | None, pending: list[Path]
     write_text(path, text + "\n")
 
 
-def holds(path: Path, project: Path, config: str) -> bool:
-    """Whether the receipt at ``path`` is for ``config`` and every file it lists is unchanged."""
+def input_digests(
+    project: Path, reads: Collection[tuple[str, str]], *, from_receipts: bool = False
+) -> dict[str, str]:
+    """Project-relative path -> sha256 of every file a task reads (``Job.reads``).
+
+    Every file is hashed, unless ``from_receipts``: then a file that an upstream task wrote is
+    given the digest its receipt lists. That is what the up-to-date check does, which doit runs
+    once the upstream tasks are done in this build: each upstream receipt has just been checked
+    against its files (:func:`holds`) or written from them. Files the spec names, and files no
+    finished receipt lists, are hashed. A missing artifact file is an :class:`ArtifactError`,
+    as when it is loaded.
+    """
+    made: dict[str, dict[str, Any] | None] = {}
+    out = {}
+    for name, receipt in reads:
+        rel = os.path.relpath(name, project)
+        if from_receipts and receipt and receipt not in made:
+            data = read(Path(receipt))
+            made[receipt] = data if data is not None and data["config"] and not data.get("pending") else None
+        data = made.get(receipt) if from_receipts else None
+        if data is not None and isinstance(data["files"].get(rel), str):
+            out[rel] = data["files"][rel]
+            continue
+        try:
+            out[rel] = file_digest(Path(name))
+        except FileNotFoundError:
+            if not receipt:
+                raise
+            raise ArtifactError(f"{name} is missing") from None
+    return out
+
+
+def holds(path: Path, project: Path, config: str, inputs: dict[str, str] | None = None) -> bool:
+    """Whether the receipt at ``path`` is for ``config`` and, if given, ``inputs`` (the digests of
+    what the task reads now), and every file it lists is unchanged."""
     data = read(path)
     if data is None or data["config"] != config or data.get("pending"):
+        return False
+    if inputs is not None and data.get("inputs") != inputs:
         return False
     for rel, digest in data["files"].items():
         f = project / rel

@@ -12,8 +12,8 @@ A stage is a module that declares, at module level:
     Params       its frozen parameter model (pydantic), with units in the names
     SPEC_FIELDS  top-level spec fields it reads, name -> (type, default); see speclang.areas
     REQUIRES     spec fields (declared by any stage) a spec must give when an output uses it
-    values(spec) the spec values it depends on (they enter its up-to-date key)
-    files(spec)  input files named by the spec (absolute); their contents enter its key
+    values(spec) the spec values it depends on (they enter its configuration key)
+    files(spec)  input files named by the spec (absolute); their contents decide with the key
     check(spec)  problems that need the whole spec but no input file: [(field, where, message)],
                  ``where`` being the field whose line the message points at
     run(ctx, params, *inputs) -> the artifact it makes, or None
@@ -24,7 +24,7 @@ validate``). A module missing something gets the defaults of :data:`DEFAULTS`.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
@@ -109,16 +109,21 @@ class Job:
     files: tuple[str, ...]  # absolute input files named by the spec
     inputs: tuple[str, ...]  # folders of the artifacts it reads, in READS order (absolute)
     out: str  # this task's folder (absolute)
-    config_key: str  # hash of this stage's and its upstream stages' configuration
+    config_key: str  # hash of this task's own configuration: code, parameters, values, file names
     format: str | None = None  # the file format the recipe asks of a writer
     kind: str = ""  # the output kind (recipe) this task was planned for
     drawing_field: str = "source"  # the spec field a DrawingProblem points at
     project: str = ""  # the project directory (absolute)
     receipt: str = ""  # where the task records what it wrote (see tactilemake.engine.receipts)
+    #: Every file the run reads, absolute: the spec's input files, then the files of each artifact
+    #: read, each with the receipt of the task that wrote it ("" for a file the spec names).
+    reads: tuple[tuple[str, str], ...] = ()
 
-    def key(self, upstream_keys: Sequence[str] = (), file_digests: Sequence[str] = ()) -> str:
-        """Hash of everything the output depends on: configuration and input contents."""
-        return digest([__version__, self.config_key, list(upstream_keys), list(file_digests)])
+    def key(self, inputs: Mapping[str, str] | None = None) -> str:
+        """The inputs hash: this task's configuration and the content of every file it reads
+        (``inputs``: project-relative path -> sha256). Upstream configuration does not enter it,
+        so equal inputs give equal outputs, byte for byte."""
+        return digest([__version__, self.config_key, dict(inputs or {})])
 
 
 @dataclass

@@ -52,15 +52,15 @@ def rebuilt(cli, project) -> list[str]:
 @pytest.mark.parametrize(
     ("file", "reruns"),
     [
-        ("stages/nesting.py", ["t:nest", "t:sheets", "t:guide", "t:manifest"]),
+        ("stages/nesting.py", ["t:nest"]),
         ("io/guide_layout.py", ["t:guide"]),
-        ("stages/areas.py", TASKS),
+        ("stages/areas.py", ["t:areas"]),
         ("core/artifacts.py", TASKS),
     ],
 )
-def test_editing_code_reruns_exactly_the_tasks_that_run_it_and_their_downstream(
-    cli, tiny_build, edited, file, reruns
-):
+def test_editing_code_reruns_exactly_the_tasks_that_run_it(cli, tiny_build, edited, file, reruns):
+    """A comment changes no output: the tasks after the ones that reran read the same bytes and
+    stay up to date (early cutoff)."""
     project = restore_build(tiny_build)  # as built; rebuilt() drops its no-op record
     edited(file)
     assert rebuilt(cli, project) == reruns

@@ -92,16 +92,38 @@ def test_planning_runs_nothing(project):
     task = to_doit(tasks[TASKS.index("t:layer-svgs")])
     assert task["basename"] == "t:layer-svgs"
     assert task["targets"] == [str(project.root.resolve() / "out/t/layered-depth-diagram/layers")]
-    assert task["file_dep"] == [str(project.root.resolve() / "out/t/.build/layers/layers.json")]
+    # Upstream artifacts are ordered by task_dep and compared by the receipt check, by content.
+    assert task["file_dep"] == []
+    assert task["task_dep"] == ["t:layers"]
+    assert to_doit(tasks[0])["file_dep"] == [str(project.root.resolve() / "specs/edges.png")]
+
+
+def test_a_task_reads_the_spec_files_and_its_artifacts_each_with_the_receipt_that_made_it(project):
+    root = project.root.resolve()
+    reads = {
+        t.name: [(f.removeprefix(f"{root}/"), r.removeprefix(f"{root}/")) for f, r in t.job.reads]
+        for t in plan(project)
+    }
+    assert reads["t:areas"] == [("specs/edges.png", "")]
+    assert reads["t:relief"] == [
+        ("out/t/.build/areas/labels.npy", "out/t/.build/receipts/areas.json"),
+        ("out/t/.build/areas/cut_bits.npy", "out/t/.build/receipts/areas.json"),
+        ("out/t/.build/areas/areas.json", "out/t/.build/receipts/areas.json"),
+        ("out/t/.build/heights/heights.json", "out/t/.build/receipts/heights.json"),
+    ]
+    assert reads["t:sheets"] == [
+        ("out/t/.build/layers/layers.json", "out/t/.build/receipts/layers.json"),
+        ("out/t/.build/nest/nest.json", "out/t/.build/receipts/nest.json"),
+    ]
 
 
 @pytest.mark.parametrize(
     ("old", "new", "changed"),
     [
-        ('"box >2 bg"', '"box >3 bg"', TASKS[1:]),
-        ("  bg: [5, 5]", "  bg: {seed: [5, 5], min_layer: 1}", TASKS[1:]),
-        ("  bg: [5, 5]", "  bg: [6, 5]", TASKS),
-        ("pixel_mm: 0.5", "pixel_mm: 0.25", TASKS),
+        ('"box >2 bg"', '"box >3 bg"', ["t:heights"]),
+        ("  bg: [5, 5]", "  bg: {seed: [5, 5], min_layer: 1}", ["t:heights"]),
+        ("  bg: [5, 5]", "  bg: [6, 5]", ["t:areas"]),
+        ("pixel_mm: 0.5", "pixel_mm: 0.25", ["t:areas"]),
         ("title: Test", "title: Other", ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest"]),
         (
             "title: Test",
@@ -112,7 +134,7 @@ def test_planning_runs_nothing(project):
             # The sheet thickness sets the layers stage's default smallest feature too.
             "kind: layered-depth-diagram",
             "kind: layered-depth-diagram\n    layer_mm: 2",
-            ["t:layers", "t:nest", "t:sheets", "t:layer-svgs", "t:guide", "t:manifest"],
+            ["t:layers", "t:manifest"],
         ),
         ("kind: layered-depth-diagram", "kind: layered-depth-diagram\n    preview_px: 99", ["t:preview"]),
         (
@@ -128,17 +150,17 @@ def test_planning_runs_nothing(project):
         (
             "kind: layered-depth-diagram",
             "kind: layered-depth-diagram\n    kerf_mm: 0.3",
-            ["t:nest", "t:sheets", "t:guide", "t:manifest"],
+            ["t:nest"],
         ),
         (
             "kind: layered-depth-diagram",
             "kind: layered-depth-diagram\n    simplify_mm: 0.1",
-            ["t:layers", "t:nest", "t:sheets", "t:layer-svgs", "t:guide", "t:manifest"],
+            ["t:layers"],
         ),
         (
             "kind: layered-depth-diagram",
             "kind: layered-depth-diagram\n    merge_below_mm2: 1",
-            TASKS,
+            ["t:areas"],
         ),
     ],
     ids=[
@@ -157,7 +179,9 @@ def test_planning_runs_nothing(project):
         "merge_below_mm2",
     ],
 )
-def test_a_change_reaches_only_the_stages_that_read_it(project, old, new, changed):
+def test_a_change_reaches_only_the_keys_of_the_stages_that_read_it(project, old, new, changed):
+    """Only the configuration key of a stage given the changed value changes: the tasks after it
+    see the change through the content of what they read (tests/engine/test_cutoff.py)."""
     before = keys(project)
     project.edit(old, new)
     after = keys(project)
