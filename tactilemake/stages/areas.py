@@ -155,10 +155,77 @@ def label_areas(
     red &= labels == 0
     if red.any() and bend_px.any():
         red &= np.isin(groups, np.unique(groups[bend_px]))  # only the red lines that touch a bend
-        filled = fill_borders(bend_labels)
-        labels = np.where(red, filled, labels)
+        labels = labels.copy()
+        labels[red] = nearest_label(bend_labels, red)
     labels = fill_borders(labels)
     return Areas(labels, names, tuple(unnamed), is_bend, state == BORDER, group)
+
+
+def nearest_label(labels: np.ndarray, where: np.ndarray, *, tile: int = 64, margin: int = 8) -> np.ndarray:
+    """``fill_borders(labels)[where]``, computed in small windows around the pixels ``where``.
+
+    Parameters
+    ----------
+    labels : (H, W) integer ndarray
+        0 where a label is wanted, the label elsewhere.
+    where : (H, W) bool ndarray
+        The pixels asked about (the red bend borders: a small part of the image).
+    tile : int, optional
+        The pixels asked about are taken ``tile`` x ``tile`` pixels at a time.
+    margin : int, optional
+        First margin around the asked pixels of a tile, in pixels; doubled while too small.
+
+    Returns
+    -------
+    (n,) ndarray
+        The label of the nearest non-zero pixel at each ``where`` pixel, in row-major order,
+        ties broken exactly as :func:`fill_borders` breaks them.
+
+    A window's exact distance transform gives the whole image's answer at a pixel whose nearest
+    non-zero pixel in the window is nearer than any pixel outside the window: every pixel that
+    near lies inside, and scipy's transform chooses among the nearest by their order along rows
+    and columns alone, which a window keeps. Where that is not shown, the window doubles its
+    margin, up to the whole image.
+    """
+    from scipy import ndimage
+
+    rows, cols = labels.shape
+    rr, cc = np.nonzero(where)  # row-major, as labels[where]
+    out = np.empty(rr.size, dtype=labels.dtype)
+    if rr.size == 0:
+        return out
+    key = (rr // tile) * (cols // tile + 1) + cc // tile
+    order = np.argsort(key, kind="stable")
+    for part in np.split(order, np.flatnonzero(np.diff(key[order])) + 1):
+        qr, qc = rr[part], cc[part]
+        m = margin
+        while True:
+            r0, r1 = max(0, int(qr.min()) - m), min(rows, int(qr.max()) + 1 + m)
+            c0, c1 = max(0, int(qc.min()) - m), min(cols, int(qc.max()) + 1 + m)
+            whole = (r0, r1, c0, c1) == (0, rows, 0, cols)
+            window = labels[r0:r1, c0:c1]
+            if window.any():
+                ft = ndimage.distance_transform_edt(window == 0, return_distances=False, return_indices=True)
+                lr, lc = qr - r0, qc - c0
+                nr, nc = ft[0][lr, lc], ft[1][lr, lc]
+                d2 = (nr - lr) ** 2 + (nc - lc) ** 2
+                # Distance to the nearest row or column the window cuts off (none at the image edge).
+                room = np.full(lr.shape, rows + cols)
+                if r0 > 0:
+                    room = np.minimum(room, lr + 1)
+                if r1 < rows:
+                    room = np.minimum(room, (r1 - r0) - lr)
+                if c0 > 0:
+                    room = np.minimum(room, lc + 1)
+                if c1 < cols:
+                    room = np.minimum(room, (c1 - c0) - lc)
+                if whole or bool((d2 < room**2).all()):
+                    out[part] = window[nr, nc]
+                    break
+            elif whole:
+                raise DrawingProblem("the edge image has no area interiors (every pixel is a border)")
+            m *= 2
+    return out
 
 
 def fill_borders(labels: np.ndarray) -> np.ndarray:
