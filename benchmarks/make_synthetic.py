@@ -1,7 +1,7 @@
 """Write a synthetic tactilemake project: a large edge drawing and a spec with a deep relation DAG.
 
     python benchmarks/make_synthetic.py DIR [--seed 7] [--width 3000] [--height 4000] [--bends 20]
-                                            [--bend-spread 1]
+                                            [--bend-spread 3] [--sites 240] [--blobs 110]
 
 writes ``DIR/specs/synthetic.yaml`` and ``DIR/specs/synthetic/edges.png``.
 
@@ -548,9 +548,11 @@ def write_project(
     names: dict[int, str] = {}
     comp_layer: dict[int, int] = {}
     per_region: dict[int, int] = {}
+    region_of: dict[int, int] = {}  # component -> the region (cell or blob) it lies in
     for k in keep:
         r, c = seeds_px[k]
         rid = int(region[r, c])
+        region_of[k] = rid
         per_region[rid] = per_region.get(rid, 0) + 1
         kind = f"cell{rid:03d}" if rid <= n_cells else f"blob{rid - n_cells:03d}"
         names[k] = kind if per_region[rid] == 1 else f"{kind}_{per_region[rid]}"
@@ -566,10 +568,9 @@ def write_project(
         for _, late, early, _ in entries:
             for k in (late, early):
                 relation_count[k] = relation_count.get(k, 0) + 1
-        # Whole Voronoi cells: named after their cell, the only named part of it.
-        cells = [
-            k for k, name in names.items() if name.startswith("cell") and per_region[int(name[4:7])] == 1
-        ]
+        # Whole Voronoi cells: the only named part of their cell. By region id, not by parsing
+        # the name: "cell1234" has four digits.
+        cells = [k for k in names if region_of[k] <= n_cells and per_region[region_of[k]] == 1]
         chosen = _choose_bends(
             bend_rng, bends, comp, border, cells, comp_layer, pairs, relation_count, bend_spread
         )
@@ -651,6 +652,8 @@ def main(argv: list[str] | None = None) -> int:
         default=DEFAULT_BENDS,
         help=f"cells made bend areas (default {DEFAULT_BENDS}; 0: the flat-only project)",
     )
+    p.add_argument("--sites", type=int, default=240, help="Voronoi cells (default 240)")
+    p.add_argument("--blobs", type=int, default=110, help="top-level blobs (default 110)")
     p.add_argument(
         "--bend-spread",
         type=int,
@@ -663,6 +666,8 @@ def main(argv: list[str] | None = None) -> int:
         seed=args.seed,
         width=args.width,
         height=args.height,
+        n_sites=args.sites,
+        n_blobs=args.blobs,
         bends=args.bends,
         bend_spread=args.bend_spread,
     )

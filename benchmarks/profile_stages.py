@@ -1,10 +1,10 @@
 """Profile each stage of a tactilemake build of the synthetic project with cProfile.
 
     python benchmarks/profile_stages.py [--project DIR] [--bends 20] [--wall] [--top 25] [--prof-dir DIR]
-                                        [--source DIR]
+                                        [--source DIR] [--until STAGE]
 
 Plans the synthetic spec with tactilemake's own planner and calls every task's action directly
-(``tactilemake.engine.plan.run_job``), in order, without doit, each under its own cProfile. So
+(``tactilemake.engine.execute.run_job``), in order, without doit, each under its own cProfile. So
 the stage functions (``tactilemake/stages/*.py``) run on the synthetic inputs together with
 the I/O around them (reading the PNG, writing ``labels.npy``, ``layers.json``, the SVGs).
 
@@ -14,7 +14,7 @@ Prints, per task, the wall seconds and the functions with the most cumulative an
 and the functions in ``WALL_FUNCTIONS`` with wall-clock timers. ``--source DIR`` profiles the
 package in ``DIR/tactilemake`` instead of the installed one. Without ``--project`` the project
 is generated into a temporary folder first, with ``--bends`` bend areas (default 20, as
-``run.py``; 0 for the flat-only project).
+``run.py``; 0 for the flat-only project). ``--until areas`` stops after that stage's task.
 """
 
 from __future__ import annotations
@@ -99,7 +99,8 @@ HEAVY_IMPORTS = {
 
 
 def _install_timers(names: tuple[str, ...]) -> dict[str, list[float]]:
-    """Replace each ``module:attr`` by a wrapper adding to ``totals[name] = [seconds, calls]``."""
+    """Replace each ``module:attr`` by a wrapper adding to ``totals[name] = [wall seconds, calls,
+    CPU seconds]`` (CPU: this process, all threads; steadier than wall on a shared machine)."""
     import functools
     import importlib
 
@@ -113,15 +114,16 @@ def _install_timers(names: tuple[str, ...]) -> dict[str, list[float]]:
         except (ImportError, AttributeError):
             missing.append(name)
             continue
-        slot = totals.setdefault(name, [0.0, 0])
+        slot = totals.setdefault(name, [0.0, 0, 0.0])
 
         def wrapper(*a, _func=func, _slot=slot, **k):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             try:
                 return _func(*a, **k)
             finally:
                 _slot[0] += time.perf_counter() - t0
                 _slot[1] += 1
+                _slot[2] += time.process_time() - c0
 
         setattr(module, attr, functools.wraps(func)(wrapper))
     if missing:
@@ -144,6 +146,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--top", type=int, default=25, help="rows per table")
     p.add_argument("--prof-dir", type=Path, help="write <stage>.prof files here")
     p.add_argument("--stage", action="append", help="only print these stages (all run)")
+    p.add_argument("--until", help="stop after the task of this stage (e.g. areas)")
     p.add_argument(
         "--wall",
         action="store_true",
@@ -174,7 +177,8 @@ def main(argv: list[str] | None = None) -> int:
         totals = _install_timers(WALL_FUNCTIONS)
 
     import tactilemake
-    from tactilemake.engine.plan import plan_spec, run_job
+    from tactilemake.engine.execute import run_job
+    from tactilemake.engine.plan import plan_spec
     from tactilemake.engine.project import load_one as load_spec
     from tactilemake.recipes import load_recipes
 
@@ -221,20 +225,27 @@ def main(argv: list[str] | None = None) -> int:
                     f"=== {task.name}: {seconds:.3f} s wall, {user:.3f} s user, {system:.3f} s system, "
                     f"{faults} page faults ==="
                 )
-                for name, (sec, calls) in totals.items():
-                    d_sec, d_calls = sec - before[name][0], calls - before[name][1]
+                for name, (sec, calls, cpu) in totals.items():
+                    was = before[name]
+                    d_sec, d_calls, d_cpu = sec - was[0], calls - was[1], cpu - was[2]
                     if d_calls:
-                        print(f"  {name:<46} {d_sec:7.3f} s  {int(d_calls):6d} calls")
+                        print(f"  {name:<46} {d_sec:7.3f} s  {d_cpu:7.3f} s CPU  {int(d_calls):6d} calls")
+                if stage == args.until:
+                    break
                 continue
             if args.prof_dir:
                 prof.dump_stats(str(args.prof_dir / f"{stage}.prof"))
             if args.stage and stage not in args.stage:
+                if stage == args.until:
+                    break
                 continue
             print(f"=== {task.name}: {seconds:.3f} s (under cProfile) ===")
             print("--- by cumulative time ---")
             print(_stats_text(prof, "cumulative", args.top))
             print("--- by own time ---")
             print(_stats_text(prof, "tottime", args.top))
+            if stage == args.until:
+                break
         print(f"=== summary (seconds{' wall' if args.wall else ' under cProfile'}) ===")
         print(f"{'task':<32} {'wall':>8} {'user':>8} {'system':>8} {'faults':>9}")
         for name, seconds, user, system, faults in summary:

@@ -199,7 +199,9 @@ def test_editing_a_depth_arrow_keeps_the_segmentation(cli, built):
 
 def test_editing_pixel_mm_reruns_everything_that_reads_it(cli, built):
     built.edit("pixel_mm: 0.5", "pixel_mm: 0.25")
-    assert ran(cli, built) == TASKS
+    # The relief is a height per pixel, the same at any pixel size: the preview that reads only
+    # it is cut off (tests/engine/test_cutoff.py).
+    assert ran(cli, built) == [t for t in TASKS if t != "t:preview"]
     assert built.manifest()["size_mm"] == [15.0, 10.0]
 
 
@@ -207,7 +209,9 @@ def test_editing_the_edge_image_reruns_the_areas(cli, built):
     border = tiny_edges()
     border[30:, 45] = True  # a wall from the bottom into the right area, not closing it
     write_edges(built.edges, border)
-    assert ran(cli, built) == TASKS
+    # The wall changes the area map (its cut bits), so every stage that reads it runs; the
+    # pieces come out the same (a wall inside a flat area is not cut), so nothing after runs.
+    assert ran(cli, built) == ["t:areas", "t:heights", "t:relief", "t:layers"]
 
 
 def test_rewriting_the_same_edge_image_changes_nothing(cli, built):
