@@ -386,14 +386,16 @@ class Nesting(Artifact):
     """Pieces placed on sheets of material."""
 
     name = "nest"
-    schema = 3
+    schema = 4
 
     sheets: tuple[Sheet, ...]
     utilisation: float  # all piece area / all sheet area, made-to-measure sheets included
     oversized: tuple[str, ...]  # ids of pieces that fit no standard sheet in any rotation
-    gap_mm: float
-    margin_mm: float
+    gap_mm: float  # least distance between two cut paths
+    margin_mm: float  # least distance between a cut path and the sheet edge
     sheet_mm: tuple[float, float] = (0.0, 0.0)  # the standard sheet asked for
+    kerf_mm: float = 0.0
+    cut_offset_mm: float = 0.0  # cut paths run this far outside outlines, inside holes
 
     def placement(self, piece_id: str) -> Placement:
         """The placement of one piece; KeyError if it has none."""
@@ -410,6 +412,8 @@ class Nesting(Artifact):
     def to_json(self) -> dict[str, Any]:
         return {
             "sheet_mm": list(self.sheet_mm),
+            "kerf_mm": self.kerf_mm,
+            "cut_offset_mm": self.cut_offset_mm,
             "gap_mm": self.gap_mm,
             "margin_mm": self.margin_mm,
             "utilisation": round(self.utilisation, 4),
@@ -461,6 +465,8 @@ class Nesting(Artifact):
             data["gap_mm"],
             data["margin_mm"],
             tuple(data["sheet_mm"]),
+            data["kerf_mm"],
+            data["cut_offset_mm"],
         )
 
 
@@ -471,6 +477,8 @@ class SheetDrawing:
     sheet: Sheet
     cuts: tuple[tuple[np.ndarray, bool], ...]  # (n, 2) points and whether the path is closed
     engravings: tuple[np.ndarray, ...]  # (k, 2) open polylines
+    cut_ids: tuple[str, ...] = ()  # the piece id of each cut
+    engraving_ids: tuple[str, ...] = ()  # the piece id of each engraving
 
 
 def cos_sin(deg: float) -> tuple[float, float]:

@@ -28,8 +28,10 @@ stages:
       sheet_height_mm: 400
       kerf_mm: 0.2             # width the beam burns away
       spacing_mm: 2.0          # material left between two pieces, on top of the kerf
-      margin_mm: 5.0           # free border around each sheet
-      rotate: true             # turn pieces by quarter turns where that saves sheets
+      margin_mm: 5.0           # free border around each sheet, to where the beam burns
+      rotate: true             # turn pieces where that saves sheets ...
+      rotation_step_deg: 90    # ... by multiples of this angle (45, 30, 15: more tries, slower)
+      offset_kerf: false       # true: cut half the kerf outside outlines so pieces keep their drawn size
       resolution_mm: 1.0       # grid of the nesting search (the result is checked exactly)
   - stage: sheets
     format: svg+dxf

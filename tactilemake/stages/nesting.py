@@ -1,13 +1,29 @@
 """Nesting: place the pieces of every layer on as few sheets of material as practical.
 
-Raster bottom-left fill. Each piece, grown by half the gap, is rasterised conservatively
-(every cell whose inside its grown outline reaches is marked), so two pieces whose cells do
-not overlap are at least ``gap_mm`` apart. Pieces go largest first onto the first sheet
-where they fit (first-fit decreasing); on a sheet every rotation is tried, and the free
-positions of each are found for the whole sheet at once by an FFT cross-correlation of the
-piece's cells with the sheet's occupied cells. On a nearly full sheet, where most pieces
-fail, the few positions that leave room around the piece's deepest cell are tested one by
-one instead, which gives the same answer for less. The finished layout is checked exactly
+Raster first-fit decreasing on the pieces' true shapes. Each piece, grown by half the gap,
+is rasterised conservatively (every cell whose inside its grown outline reaches is marked),
+so two pieces whose cells do not overlap are at least ``gap_mm`` apart, and a piece may lie
+in another's hole or concavity. Pieces go largest first onto the first sheet where they fit;
+on a sheet every allowed rotation is tried, and the free positions of each are found for
+the whole sheet at once by an FFT cross-correlation of the piece's cells with the sheet's
+occupied cells (on a nearly full sheet, where most pieces fail, the few positions that
+leave room around the piece's deepest cell are tested one by one instead, which gives the
+same answer for less).
+
+Three choices beyond plain first fit save sheets:
+
+* A piece too large for the standard sheet in every rotation gets a sheet made to measure
+  (its bounding box plus margins), and those sheets are filled first: the material around
+  a large piece is spent anyway.
+* When a piece opens a new sheet, each of its rotations is tried with the next few pieces
+  that fit no open sheet (:data:`LOOKAHEAD`), and the rotation that lets most of their area
+  onto the new sheet wins. Two large pieces that interlock only in one pair of rotations
+  then share a sheet.
+* A piece whose label is engraved on its underside (``Label.underside``) is nested
+  mirrored: it is cut face down, so its number reads true on the sheet.
+
+The search is bounded by counts of work (pieces looked ahead, candidate cells), never by
+time, so a layout is the same on every machine. The finished layout is checked exactly
 with shapely.
 
 Sheet coordinates are millimetres with the origin at the sheet's top-left corner, x to the
@@ -19,6 +35,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -30,6 +47,14 @@ TOL_MM = 1e-6
 #: Contact smaller than this, in mm, between a grown piece and a cell does not mark the cell:
 #: a piece edge lying on a grid line must not claim the next row of cells.
 EPS_MM = 1e-9
+#: Pieces tried on a new sheet with each rotation of the piece that opens it.
+LOOKAHEAD = 3
+#: Most pieces scanned for those LOOKAHEAD (the others fit a sheet already open).
+LOOKAHEAD_SCAN = 12
+#: Share of a sheet's cells filled since its free cells were ranked that makes them be ranked again.
+ROOM_REFRESH = 0.02
+#: Most cells (candidates x mask cells) worth testing one by one instead of by FFT.
+DIRECT_CELLS = 2_000_000
 
 
 def _move(geom, deg: float, shift: tuple[float, float] = (0.0, 0.0)):
@@ -43,8 +68,8 @@ def _move(geom, deg: float, shift: tuple[float, float] = (0.0, 0.0)):
     )
 
 
-def _geometry(piece: Piece, index: int):
-    """Valid shapely (Multi)Polygon of a piece; ValueError naming the piece otherwise."""
+def _geometry(piece: Piece, index: int, mirrored: bool = False):
+    """Valid shapely (Multi)Polygon of a piece, x negated if ``mirrored``; ValueError naming a bad one."""
     import shapely
     from shapely.geometry import Polygon
 
@@ -55,6 +80,8 @@ def _geometry(piece: Piece, index: int):
             raise ValueError(f"pieces[{index}] ({piece.id!r}): {what} must be (n >= 3, 2), got {ring.shape}")
         if not np.isfinite(ring).all():
             raise ValueError(f"pieces[{index}] ({piece.id!r}): {what} has non-finite coordinates")
+    if mirrored:
+        rings = [r * np.array([-1.0, 1.0]) for r in rings]
     geom = Polygon(rings[0], rings[1:])
     if not geom.is_valid:
         # Simplified traced outlines can touch themselves; keep the polygonal parts.
@@ -65,32 +92,87 @@ def _geometry(piece: Piece, index: int):
     return geom
 
 
+def _edges(geom) -> tuple[np.ndarray, np.ndarray]:
+    """Start and end points, (n, 2) float each, of every edge of every ring of a (Multi)Polygon."""
+    import shapely
+
+    starts, ends = [], []
+    for poly in shapely.get_parts(geom):
+        for ring in (poly.exterior, *poly.interiors):
+            xy = np.asarray(ring.coords, dtype=float)  # closed: first point repeated
+            starts.append(xy[:-1])
+            ends.append(xy[1:])
+    return np.concatenate(starts), np.concatenate(ends)
+
+
+def _centres_inside(p: np.ndarray, q: np.ndarray, xc: np.ndarray, yc: np.ndarray) -> np.ndarray:
+    """(len(yc), len(xc)) bool: cell centres inside the rings of edges p -> q, by the even-odd rule.
+
+    A scanline fill: an edge crosses the row of centre y when y lies in [min y, max y) of the
+    edge (so a vertex between two edges counts once, or twice at a turn), and each crossing
+    toggles the centres from the first one at or right of it.
+    """
+    h, w = len(yc), len(xc)
+    keep = p[:, 1] != q[:, 1]
+    p, q = p[keep], q[keep]
+    lo_y, hi_y = np.minimum(p[:, 1], q[:, 1]), np.maximum(p[:, 1], q[:, 1])
+    lo, hi = np.searchsorted(yc, lo_y, "left"), np.searchsorted(yc, hi_y, "left")
+    n = hi - lo
+    e = np.repeat(np.arange(len(p)), n)
+    rows = lo[e] + np.arange(len(e)) - np.repeat(np.cumsum(n) - n, n)
+    y = yc[rows]
+    x = p[e, 0] + (y - p[e, 1]) * (q[e, 0] - p[e, 0]) / (q[e, 1] - p[e, 1])
+    cols = np.searchsorted(xc, x, "left")  # first centre at or right of the crossing
+    toggles = np.bincount(rows * (w + 1) + cols, minlength=h * (w + 1)).reshape(h, w + 1)
+    return (np.cumsum(toggles, axis=1) & 1)[:, :w].astype(bool)
+
+
+def _cells_on_boundary(
+    p: np.ndarray, q: np.ndarray, res: float, i0: int, j0: int, h: int, w: int
+) -> np.ndarray:
+    """(h, w) bool: every cell the edges p -> q pass through, and their 8 neighbours.
+
+    The edges are sampled at most res / 2 apart; a point of an edge is then within res / 4 of
+    a sample, so its cell is the sample's cell or a neighbour of it.
+    """
+    seg = np.hypot(*(q - p).T)
+    k = np.ceil(seg / (res / 2)).astype(int) + 1
+    e = np.repeat(np.arange(len(p)), k)
+    t = (np.arange(len(e)) - np.repeat(np.cumsum(k) - k, k)) / np.maximum(k[e] - 1, 1)
+    pts = p[e] + t[:, None] * (q[e] - p[e])
+    cols = np.clip(np.floor(pts[:, 0] / res).astype(int) - j0, 0, w - 1)
+    rows = np.clip(np.floor(pts[:, 1] / res).astype(int) - i0, 0, h - 1)
+    hit = np.zeros((h + 2, w + 2), dtype=bool)
+    hit[rows + 1, cols + 1] = True
+    band = np.zeros((h, w), dtype=bool)
+    for dr in range(3):
+        for dc in range(3):
+            band |= hit[dr : dr + h, dc : dc + w]
+    return band
+
+
 def _raster(geom, res: float) -> tuple[np.ndarray, int, int]:
     """Cells of the grid of pitch ``res`` (lines at multiples of res) that ``geom`` reaches into.
 
     Returns the (h, w) bool mask and the (row, col) index of its first cell; cell (i, j)
     covers x in [j*res, (j+1)*res], y in [i*res, (i+1)*res]. A cell is marked when its
-    centre is inside ``geom`` or ``geom`` meets the cell shrunk by EPS_MM: since a cell
-    whose centre is outside can only be reached across ``geom``'s boundary, only cells
-    near the boundary need the exact test.
+    centre is inside ``geom`` or ``geom`` meets the cell shrunk by EPS_MM: a cell whose
+    centre is outside can only be reached across ``geom``'s boundary, so only cells the
+    boundary passes through get the exact test.
     """
     import shapely
 
     minx, miny, maxx, maxy = geom.bounds
     j0, i0 = math.floor(minx / res) - 1, math.floor(miny / res) - 1
     w, h = math.ceil(maxx / res) + 1 - j0, math.ceil(maxy / res) + 1 - i0
-    xs = (np.arange(w) + j0 + 0.5) * res
-    ys = (np.arange(h) + i0 + 0.5) * res
-    shapely.prepare(geom)
-    mask = shapely.contains_xy(geom, xs[None, :], ys[:, None])  # (h, w) bool
-    # Candidates: centres within a half diagonal of the boundary (buffer enlarged so its
-    # polygon contains the round offset).
-    reach = res * math.sqrt(0.5) / math.cos(math.pi / 32) + 1e-6
-    near = geom.boundary.buffer(reach, quad_segs=8)
-    shapely.prepare(near)
-    ii, jj = np.nonzero(shapely.contains_xy(near, xs[None, :], ys[:, None]) & ~mask)
+    xc = (np.arange(w) + j0 + 0.5) * res
+    yc = (np.arange(h) + i0 + 0.5) * res
+    p, q = _edges(geom)
+    mask = _centres_inside(p, q, xc, yc)
+    ii, jj = np.nonzero(_cells_on_boundary(p, q, res, i0, j0, h, w) & ~mask)
     x0, y0 = (jj + j0) * res, (ii + i0) * res
     boxes = shapely.box(x0 + EPS_MM, y0 + EPS_MM, x0 + res - EPS_MM, y0 + res - EPS_MM)
+    shapely.prepare(geom)
     hit = shapely.intersects(geom, boxes)
     mask[ii[hit], jj[hit]] = True
     rows, cols = np.nonzero(mask.any(axis=1))[0], np.nonzero(mask.any(axis=0))[0]
@@ -106,7 +188,7 @@ def _quarter_turn(mask: np.ndarray, i0: int, j0: int) -> tuple[np.ndarray, int, 
     return np.ascontiguousarray(np.rot90(mask, -1)), j0, -i0 - mask.shape[0]
 
 
-@dataclass
+@dataclass(eq=False)
 class _Shape:
     """One rotation of one grown piece, rasterised.
 
@@ -120,21 +202,30 @@ class _Shape:
     j0: int
     shift: tuple[float, float]
     half_turn_of: _Shape | None = None  # set when mask is that shape's mask turned by 180 degrees
-    spectrum: np.ndarray | None = None  # FFT of the mask on the sheet's FFT grid
-    core: tuple[int, int, int] = field(init=False)  # (d, row, col): a mask cell of greatest depth
+    spectra: dict[tuple[int, int], np.ndarray] = field(default_factory=dict)  # FFT grid -> FFT of mask
 
-    def __post_init__(self) -> None:
+    @cached_property
+    def core(self) -> tuple[int, int, int]:
+        """(d, row, col): a mask cell of greatest depth (see :func:`_depth`)."""
         depth = _depth(self.mask)
         r, c = np.unravel_index(int(np.argmax(depth)), depth.shape)
-        self.core = (int(depth[r, c]), int(r), int(c))
+        return int(depth[r, c]), int(r), int(c)
+
+    @cached_property
+    def cells(self) -> int:
+        return int(self.mask.sum())
 
 
-@dataclass
-class _Open:
-    """A standard sheet being filled."""
+@dataclass(eq=False)
+class _Bin:
+    """A sheet being filled: a standard one, or one made to measure for an oversized piece."""
 
+    width_mm: float
+    height_mm: float
     occ: np.ndarray  # (rows, cols) bool, occupied cells
-    placements: list[Placement]
+    fft_shape: tuple[int, int]
+    own: bool = False
+    entries: list[tuple[int, float, float, float]] = field(default_factory=list)  # (piece, deg, dx, dy)
     areas_mm2: list[float] = field(default_factory=list)
     used: int = 0  # occupied cells
     spectrum: np.ndarray | None = None  # FFT of occ, None when stale
@@ -142,7 +233,16 @@ class _Open:
     # cells only ever fill, so a stale list still holds every cell that is deep enough now.
     # None until a piece fails here.
     room: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None  # rows, cols, -depths
-    room_stale: bool = False
+    room_used: int = 0  # occupied cells when room was taken
+
+    def put(
+        self, index: int, area: float, deg: float, dx: float, dy: float, mask, row: int, col: int
+    ) -> None:
+        self.occ[row : row + mask.shape[0], col : col + mask.shape[1]] |= mask
+        self.used = int(self.occ.sum())
+        self.spectrum = None
+        self.entries.append((index, deg, dx, dy))
+        self.areas_mm2.append(area)
 
 
 def _shapes(grown, angles: Sequence[float], res: float) -> list[_Shape]:
@@ -215,17 +315,13 @@ def _depth(mask: np.ndarray) -> np.ndarray:
 
 def _room(occ: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Free cells of a sheet as (rows, cols, -depths), deepest first (ties in raster order)."""
-    neg = -_depth(~occ).ravel()
+    neg = -_depth(~occ).ravel().astype(np.int64)  # int64: searched with Python ints
     order = np.argsort(neg, kind="stable")
     r, c = np.unravel_index(order, occ.shape)
     return r, c, neg[order]
 
 
-#: Most cells (candidates x mask cells) worth testing one by one instead of by FFT.
-DIRECT_CELLS = 2_000_000
-
-
-def _fit_direct(sheet: _Open, shape: _Shape) -> tuple[int, int] | Literal[False] | None:
+def _fit_direct(sheet: _Bin, shape: _Shape) -> tuple[int, int] | Literal[False] | None:
     """Like :func:`_fit`, testing only positions that put the mask's core on deep free cells.
 
     Returns False when there are too many such positions to be worth it.
@@ -257,7 +353,7 @@ def _fit_direct(sheet: _Open, shape: _Shape) -> tuple[int, int] | Literal[False]
     return None
 
 
-def _fit(sheet: _Open, shape: _Shape, fft_shape: tuple[int, int]) -> tuple[int, int] | None:
+def _fit(sheet: _Bin, shape: _Shape) -> tuple[int, int] | None:
     """Left-most, then top-most, free (row, col) for a shape's mask on a sheet, or None."""
     rows, cols = sheet.occ.shape
     h, w = shape.mask.shape
@@ -269,16 +365,17 @@ def _fit(sheet: _Open, shape: _Shape, fft_shape: tuple[int, int]) -> tuple[int, 
         found = _fit_direct(sheet, shape)
         if found is not False:
             return found
+    fft_shape = sheet.fft_shape
     source = shape.half_turn_of or shape
     if sheet.spectrum is None:
         sheet.spectrum = _spectrum(sheet.occ, fft_shape, np.float32)
-    if source.spectrum is None:
-        source.spectrum = _spectrum(source.mask, fft_shape, np.float32)
+    if fft_shape not in source.spectra:
+        source.spectra[fft_shape] = _spectrum(source.mask, fft_shape, np.float32)
     # float32 FFTs are twice as fast and their rounding (< 0.05 cells even for a sheet-sized
     # piece) stays well under 0.5; the chosen spot is checked exactly all the same, with
     # float64 as the fallback.
     for spectra in (
-        lambda: (sheet.spectrum, source.spectrum),
+        lambda: (sheet.spectrum, source.spectra[fft_shape]),
         lambda: (_spectrum(sheet.occ, fft_shape, np.float64), _spectrum(source.mask, fft_shape, np.float64)),
     ):
         free = _hits(sheet.occ, shape, fft_shape, *spectra()) < 0.5
@@ -292,11 +389,11 @@ def _fit(sheet: _Open, shape: _Shape, fft_shape: tuple[int, int]) -> tuple[int, 
     raise AssertionError("nesting: the FFT collision test disagrees with the occupancy grid")
 
 
-def _best_spot(sheet: _Open, shapes: list[_Shape], fft_shape: tuple[int, int]):
+def _best_spot(sheet: _Bin, shapes: list[_Shape]):
     """(shape, row, col) of the best rotation's spot on a sheet, or None where none fits."""
     best = None
     for shape in shapes:
-        found = _fit(sheet, shape, fft_shape)
+        found = _fit(sheet, shape)
         if found is not None:
             h, w = shape.mask.shape
             # Of the rotations, keep the one reaching least far right, then down.
@@ -340,6 +437,192 @@ def _check_args(pieces, sheet_width_mm, sheet_height_mm, gap_mm, margin_mm, rota
     return angles
 
 
+def mirrored_on_sheet(piece: Piece) -> bool:
+    """Whether nesting places a piece mirrored: its number is engraved on its underside."""
+    return piece.label is not None and piece.label.underside
+
+
+class _Nester:
+    """State of one nest_pieces call: the sheets so far, and per piece its rasters."""
+
+    def __init__(self, pieces, geoms, angles, *, width, height, gap, margin, res, fill_holes):
+        import scipy.fft as sf
+
+        self.pieces, self.geoms, self.angles = pieces, geoms, angles
+        self.width, self.height, self.gap, self.margin, self.res = width, height, gap, margin, res
+        self.fill_holes = fill_holes
+        self.next_fast_len = sf.next_fast_len
+        # The grid of a sheet covers its usable area grown by half the gap, because that is
+        # what the rasterised (grown) pieces must stay inside.
+        self.origin = margin - gap / 2
+        self.grid = self._grid(width, height)
+        if self.grid[0] < 1 or self.grid[1] < 1:
+            raise ValueError(f"resolution_mm {res} is coarser than the usable part of the sheet")
+        self.bins: list[_Bin] = []
+        self._shapes: dict[int, list[_Shape]] = {}
+        self._grown: dict[int, object] = {}
+        self.failed: set[tuple[int, int]] = set()  # (piece, bin): cannot fit, and never will
+        # (piece, bin) -> (pieces on the bin when found, spot): still valid while none is added.
+        self.found: dict[tuple[int, int], tuple[int, tuple]] = {}
+
+    def _grid(self, width: float, height: float) -> tuple[int, int]:
+        rows = math.floor((height - 2 * self.margin + self.gap) / self.res + 1e-9)
+        cols = math.floor((width - 2 * self.margin + self.gap) / self.res + 1e-9)
+        return rows, cols
+
+    def _new_bin(self, width: float, height: float, own: bool) -> _Bin:
+        rows, cols = self.grid if not own else self._grid(width, height)
+        fft_shape = (self.next_fast_len(rows, real=True), self.next_fast_len(cols, real=True))
+        return _Bin(width, height, np.zeros((rows, cols), dtype=bool), fft_shape, own)
+
+    def grown(self, i: int):
+        if i not in self._grown:
+            import shapely
+            from shapely.geometry import Polygon
+
+            base = self.geoms[i]
+            if not self.fill_holes:
+                base = shapely.union_all([Polygon(g.exterior) for g in shapely.get_parts(base)])
+            # A mitred offset holds the round one (its bevels stand off a full half gap) and
+            # keeps straight edges straight, so a rectangle's raster is exactly its cells.
+            g = self.gap / 2
+            self._grown[i] = base.buffer(g, join_style="mitre", mitre_limit=1.0) if g > 0 else base
+        return self._grown[i]
+
+    def shapes(self, i: int) -> list[_Shape]:
+        if i not in self._shapes:
+            self._shapes[i] = _shapes(self.grown(i), self.angles, self.res)
+        return self._shapes[i]
+
+    def forget(self, i: int) -> None:
+        """Drop a placed piece's rasters and spectra."""
+        self._shapes.pop(i, None)
+        self._grown.pop(i, None)
+
+    def fits_standard(self, i: int) -> bool:
+        """Whether some allowed rotation of a piece fits the usable area of a standard sheet."""
+        w, h = self.width - 2 * self.margin + TOL_MM, self.height - 2 * self.margin + TOL_MM
+        for deg in self.angles:
+            minx, miny, maxx, maxy = _move(self.geoms[i], deg).bounds
+            if maxx - minx <= w and maxy - miny <= h:
+                return True
+        return False
+
+    def tried(self) -> list[int]:
+        """Indices of the bins in the order a piece tries them: standard sheets first, as opened.
+
+        A new sheet is opened only for a piece that fits none, so the order changes no count
+        of sheets; the standard sheets' grids are the smaller, hence the cheaper to search.
+        """
+        return [k for k, b in enumerate(self.bins) if not b.own] + [
+            k for k, b in enumerate(self.bins) if b.own
+        ]
+
+    def spot(self, i: int, k: int):
+        """(shape, row, col) for piece i on bin k, or None; remembers failures and finds."""
+        b = self.bins[k]
+        if (i, k) in self.failed:
+            return None
+        memo = self.found.get((i, k))
+        if memo is not None and memo[0] == len(b.entries):
+            return memo[1]
+        shapes = self.shapes(i)
+        if b.occ.size - b.used < min(s.cells for s in shapes):
+            self.failed.add((i, k))
+            return None
+        best = _best_spot(b, shapes)
+        if best is None:
+            self.failed.add((i, k))
+            if b.room is None or b.used - b.room_used > ROOM_REFRESH * b.occ.size:
+                # The sheet is getting full: from now on try the shortcut of _fit_direct.
+                b.room, b.room_used = _room(b.occ), b.used
+            return None
+        self.found[(i, k)] = (len(b.entries), best)
+        return best
+
+    def put(self, b: _Bin, i: int, shape: _Shape, row: int, col: int) -> None:
+        dx = self.origin + (col - shape.j0) * self.res + shape.shift[0]
+        dy = self.origin + (row - shape.i0) * self.res + shape.shift[1]
+        b.put(i, self.geoms[i].area, shape.rotation_deg, dx, dy, shape.mask, row, col)
+
+    def open_own(self, i: int) -> None:
+        """A sheet made to measure for an oversized piece, in its rotation with the smallest bounding box."""
+        best = None
+        for deg in self.angles:
+            minx, miny, maxx, maxy = _move(self.geoms[i], deg).bounds
+            w, h = maxx - minx + 2 * self.margin, maxy - miny + 2 * self.margin
+            if best is None or w * h < best[0] * best[1] - TOL_MM:
+                best = (w, h, deg, self.margin - minx, self.margin - miny)
+        assert best is not None
+        w, h, deg, dx, dy = best
+        b = self._new_bin(w, h, own=True)
+        self._put_exact(b, i, deg, dx, dy)
+        # Around a large piece the free cells are few from the start: rank them now (see _fit).
+        b.room, b.room_used = _room(b.occ), b.used
+        self.bins.append(b)
+
+    def _put_exact(self, b: _Bin, i: int, deg: float, dx: float, dy: float) -> None:
+        """Put a piece at an exact position, marking the cells its grown outline reaches there."""
+        cells, i0, j0 = _raster(_move(self.grown(i), deg, (dx - self.origin, dy - self.origin)), self.res)
+        rows, cols = b.occ.shape
+        mask = np.zeros((rows, cols), dtype=bool)
+        r0, c0 = max(i0, 0), max(j0, 0)
+        r1, c1 = min(i0 + cells.shape[0], rows), min(j0 + cells.shape[1], cols)
+        if r1 > r0 and c1 > c0:
+            mask[r0:r1, c0:c1] = cells[r0 - i0 : r1 - i0, c0 - j0 : c1 - j0]
+        b.put(i, self.geoms[i].area, deg, dx, dy, mask, 0, 0)
+
+    def open_standard(self, i: int, later: Sequence[int]) -> None:
+        """A new standard sheet for piece i, in the rotation that lets most of ``later`` follow it.
+
+        ``later`` are the pieces after i in placing order; the first LOOKAHEAD of them that
+        fit no open sheet are tried on the new sheet after i, for each rotation of i.
+        """
+        look: list[int] = []
+        for j in later[:LOOKAHEAD_SCAN]:
+            if len(look) == LOOKAHEAD:
+                break
+            if not any(self.spot(j, k) is not None for k in self.tried()):
+                look.append(j)
+        best = None
+        for n, shape in enumerate(self.shapes(i)):
+            trial = self._new_bin(self.width, self.height, own=False)
+            found = _fit(trial, shape)
+            if found is None:
+                continue
+            row, col = found
+            h, w = shape.mask.shape
+            self.put(trial, i, shape, row, col)
+            area = 0.0
+            for j in look:
+                spot = _best_spot(trial, self.shapes(j))
+                if spot is not None:
+                    self.put(trial, j, *spot)
+                    area += self.geoms[j].area
+            # Most area looked ahead first; then, as _best_spot, least far right, then down.
+            key = (-round(area, 6), col + w, row + h, n)
+            if best is None or key < best[0]:
+                best = (key, shape, row, col)
+        b = self._new_bin(self.width, self.height, own=False)
+        if best is None:
+            # The grown cells overflow an empty sheet, yet the piece fits exactly: put it at
+            # the top-left corner of the usable area.
+            deg, dx, dy = self._exact_corner(i)
+            self._put_exact(b, i, deg, dx, dy)
+        else:
+            _, shape, row, col = best
+            self.put(b, i, shape, row, col)
+        self.bins.append(b)
+
+    def _exact_corner(self, i: int) -> tuple[float, float, float]:
+        w, h = self.width - 2 * self.margin + TOL_MM, self.height - 2 * self.margin + TOL_MM
+        for deg in self.angles:
+            minx, miny, maxx, maxy = _move(self.geoms[i], deg).bounds
+            if maxx - minx <= w and maxy - miny <= h:
+                return deg, self.margin - minx, self.margin - miny
+        raise AssertionError("nesting: a piece that fits a standard sheet fits no rotation")
+
+
 def nest_pieces(
     pieces: Sequence[Piece],
     *,
@@ -356,13 +639,15 @@ def nest_pieces(
     Parameters
     ----------
     pieces : sequence of Piece
-        Outlines (n, 2) float mm with holes, in any coordinates; ids must be unique.
+        Outlines (n, 2) float mm with holes, in any coordinates; ids must be unique. These
+        are the cut paths: the gap and margin are measured to them. A piece whose
+        ``label.underside`` is true is placed mirrored (``Placement.mirrored``).
     sheet_width_mm, sheet_height_mm : float, optional
         Size of one standard sheet.
     gap_mm : float, optional
-        Least distance between two pieces (kerf plus the web that holds the sheet together).
+        Least distance between the outlines of two pieces.
     margin_mm : float, optional
-        Least distance between a piece and the sheet edge.
+        Least distance between an outline and the sheet edge.
     rotations : sequence of float, optional
         Angles in degrees a piece may be turned by; on a tie the first listed wins. Quarter
         turns are exact; other angles work too.
@@ -372,14 +657,15 @@ def nest_pieces(
         packs tighter and takes about 4x the time.
     fill_holes : bool, optional
         Let small pieces go inside the holes of larger ones. The inner piece must then be
-        cut before the hole around it; :mod:`tactilemake.io.sheets` orders cuts so.
+        cut before the hole around it; :func:`tactilemake.stages.cutorder.sheet_paths`
+        orders cuts so.
 
     Returns
     -------
     Nesting
         Standard sheets in the order they were opened, then one made-to-measure sheet
         (piece plus margins, in its rotation with the smallest bounding box) per oversized
-        piece, in input order.
+        piece, largest first; smaller pieces fill the made-to-measure sheets too.
 
     Raises
     ------
@@ -387,82 +673,47 @@ def nest_pieces(
         On a bad parameter, an empty or repeated id, or an outline that is not an
         (n >= 3, 2) finite array with positive area.
     """
-    import scipy.fft as sf
-    import shapely
-    from shapely.geometry import Polygon
-
     angles = _check_args(pieces, sheet_width_mm, sheet_height_mm, gap_mm, margin_mm, rotations, resolution_mm)
-    geoms = [_geometry(p, i) for i, p in enumerate(pieces)]
-
-    res = resolution_mm
-    # The grid covers the usable area grown by half the gap, because that is what the
-    # rasterised (grown) pieces must stay inside.
-    origin = margin_mm - gap_mm / 2
-    rows = math.floor((sheet_height_mm - 2 * margin_mm + gap_mm) / res + 1e-9)
-    cols = math.floor((sheet_width_mm - 2 * margin_mm + gap_mm) / res + 1e-9)
-    if rows < 1 or cols < 1:
-        raise ValueError(f"resolution_mm {res} is coarser than the usable part of the sheet")
-    fft_shape = (sf.next_fast_len(rows, real=True), sf.next_fast_len(cols, real=True))
-
-    open_sheets: list[_Open] = []
-    oversized: list[int] = []
+    mirrored = [mirrored_on_sheet(p) for p in pieces]
+    geoms = [_geometry(p, i, m) for i, (p, m) in enumerate(zip(pieces, mirrored, strict=True))]
+    nester = _Nester(
+        pieces,
+        geoms,
+        angles,
+        width=sheet_width_mm,
+        height=sheet_height_mm,
+        gap=gap_mm,
+        margin=margin_mm,
+        res=resolution_mm,
+        fill_holes=fill_holes,
+    )
     # Largest first; equal areas in id order, so the result does not hang on input order.
     order = sorted(range(len(pieces)), key=lambda i: (-round(geoms[i].area, 6), pieces[i].id))
-    for i in order:
-        base = geoms[i]
-        if not fill_holes:
-            base = shapely.union_all([Polygon(g.exterior) for g in shapely.get_parts(base)])
-        # A mitred offset holds the round one (its bevels stand off a full half gap) and
-        # keeps straight edges straight, so a rectangle's raster is exactly its cells.
-        grown = base.buffer(gap_mm / 2, join_style="mitre", mitre_limit=1.0) if gap_mm > 0 else base
-        shapes = _shapes(grown, angles, res)
-        cells = min(int(s.mask.sum()) for s in shapes)
-        spot = None
-        for k, sheet in enumerate([*open_sheets, _Open(np.zeros((rows, cols), dtype=bool), [])]):
-            if sheet.occ.size - sheet.used < cells:
-                continue
-            best = _best_spot(sheet, shapes, fft_shape)
-            if best is not None:
-                shape, row, col = best
-                dx = origin + (col - shape.j0) * res + shape.shift[0]
-                dy = origin + (row - shape.i0) * res + shape.shift[1]
-                spot = (k, sheet, shape.rotation_deg, dx, dy, shape.mask, row, col)
+    oversized = [i for i in order if not nester.fits_standard(i)]
+    for i in oversized:
+        nester.open_own(i)
+        nester.forget(i)
+    own = set(oversized)
+    rest = [i for i in order if i not in own]
+    for pos, i in enumerate(rest):
+        for k in nester.tried():
+            spot = nester.spot(i, k)
+            if spot is not None:
+                nester.put(nester.bins[k], i, *spot)
                 break
-            if sheet.room is None or sheet.room_stale:
-                # The sheet is getting full: from now on try the shortcut of _fit_direct.
-                sheet.room, sheet.room_stale = _room(sheet.occ), False
-        if spot is None:
-            found_exact = _exact_fit(
-                geoms[i], grown, angles, origin, (rows, cols), res, margin_mm, sheet_width_mm, sheet_height_mm
-            )
-            if found_exact is None:
-                oversized.append(i)
-                continue
-            spot = (len(open_sheets), _Open(np.zeros((rows, cols), dtype=bool), []), *found_exact)
-        k, sheet, deg, dx, dy, mask, row, col = spot
-        if k == len(open_sheets):
-            open_sheets.append(sheet)
-        sheet.occ[row : row + mask.shape[0], col : col + mask.shape[1]] |= mask
-        sheet.used = int(sheet.occ.sum())
-        sheet.spectrum = None
-        sheet.room_stale = True
-        sheet.areas_mm2.append(geoms[i].area)
-        sheet.placements.append(Placement(pieces[i].id, k, deg, dx, dy))
+        else:
+            nester.open_standard(i, rest[pos + 1 :])
+        nester.forget(i)
 
-    sheet_area = sheet_width_mm * sheet_height_mm
-    sheets = [
-        Sheet(
-            k,
-            sheet_width_mm,
-            sheet_height_mm,
-            tuple(s.placements),
-            math.fsum(s.areas_mm2) / sheet_area,
-            False,
+    # Standard sheets first, in the order they were opened, then the made-to-measure ones.
+    bins = [b for b in nester.bins if not b.own] + [b for b in nester.bins if b.own]
+    sheets = []
+    for k, b in enumerate(bins):
+        placements = tuple(
+            Placement(pieces[i].id, k, deg, dx, dy, mirrored[i]) for i, deg, dx, dy in b.entries
         )
-        for k, s in enumerate(open_sheets)
-    ]
-    for i in sorted(oversized):
-        sheets.append(_own_sheet(pieces[i].id, geoms[i], angles, len(sheets), margin_mm))
+        util = math.fsum(b.areas_mm2) / (b.width_mm * b.height_mm)
+        sheets.append(Sheet(k, b.width_mm, b.height_mm, placements, util, b.own))
     index = {p.id: i for i, p in enumerate(pieces)}
     placements = [p for s in sheets for p in s.placements]
     _check([geoms[index[p.id]] for p in placements], placements, sheets, gap_mm, margin_mm)
@@ -471,46 +722,17 @@ def nest_pieces(
         sheets=tuple(sheets),
         # fsum: exact, so the figure does not depend on the order pieces came in.
         utilisation=math.fsum(g.area for g in geoms) / total if total else 0.0,
-        oversized=tuple(pieces[i].id for i in sorted(oversized)),
+        oversized=tuple(pieces[i].id for i in oversized),
         gap_mm=gap_mm,
         margin_mm=margin_mm,
     )
 
 
-def _exact_fit(geom, grown, angles, origin, grid, res, margin, width, height):
-    """A piece with too many cells for an empty sheet may still fit it exactly.
-
-    Returns (rotation, dx, dy, cells, 0, 0) for the piece at the top-left corner of the
-    usable area of a new sheet, ``cells`` (the whole grid) marking its cells there; or None.
-    """
-    for deg in angles:
-        minx, miny, maxx, maxy = _move(geom, deg).bounds
-        if maxx - minx <= width - 2 * margin + TOL_MM and maxy - miny <= height - 2 * margin + TOL_MM:
-            dx, dy = margin - minx, margin - miny
-            cells, i0, j0 = _raster(_move(grown, deg, (dx - origin, dy - origin)), res)
-            mask = np.zeros(grid, dtype=bool)
-            r0, c0 = max(i0, 0), max(j0, 0)
-            r1, c1 = min(i0 + cells.shape[0], grid[0]), min(j0 + cells.shape[1], grid[1])
-            mask[r0:r1, c0:c1] = cells[r0 - i0 : r1 - i0, c0 - j0 : c1 - j0]
-            return deg, dx, dy, mask, 0, 0
-    return None
-
-
-def _own_sheet(piece_id: str, geom, angles: Sequence[float], index: int, margin: float) -> Sheet:
-    """A sheet made to measure for one piece, in its rotation with the smallest bounding box."""
-    best = None
-    for deg in angles:
-        minx, miny, maxx, maxy = _move(geom, deg).bounds
-        w, h = maxx - minx + 2 * margin, maxy - miny + 2 * margin
-        if best is None or w * h < best[0] * best[1] - TOL_MM:
-            best = (w, h, deg, margin - minx, margin - miny)
-    assert best is not None
-    w, h, deg, dx, dy = best
-    return Sheet(index, w, h, (Placement(piece_id, index, deg, dx, dy),), geom.area / (w * h), True)
-
-
 def _check(geoms, placements, sheets, gap: float, margin: float) -> None:
-    """Exact check of a finished layout; a failure is a bug in this module."""
+    """Exact check of a finished layout; a failure is a bug in this module.
+
+    ``geoms`` are already mirrored where their placement is.
+    """
     import shapely
 
     placed = [_move(g, p.rotation_deg, (p.dx_mm, p.dy_mm)) for g, p in zip(geoms, placements, strict=True)]

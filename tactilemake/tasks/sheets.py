@@ -27,14 +27,16 @@ def run(ctx: TaskContext, params: Params, layers: LayerSet, nesting: Nesting) ->
 
     from tactilemake.core.strokefont import label_strokes
     from tactilemake.io.sheets import sheet_dxf, sheet_svg
-    from tactilemake.stages.cutorder import sheet_paths
+    from tactilemake.stages.cutorder import offset_cuts, sheet_paths
 
+    # Cut where the nesting placed the cuts: half the kerf outside outlines with offset_kerf.
+    pieces = [offset_cuts(p, nesting.cut_offset_mm) for p in layers.pieces]
     engravings = {p.id: [np.asarray(s) for s in label_strokes(p.label)] for p in layers.pieces if p.label}
     slits = {p.id: list(p.slits) for p in layers.pieces if p.slits}
     formats = (ctx.job.format or FORMATS[0]).split("+")
     for sheet in nesting.sheets:
         stem = f"sheets/sheet-{sheet.index + 1:02d}"
-        drawing = sheet_paths(layers.pieces, nesting, sheet.index, engravings=engravings, slits=slits)
+        drawing = sheet_paths(pieces, nesting, sheet.index, engravings=engravings, slits=slits)
         if "svg" in formats:
             svg = sheet_svg(
                 drawing,

@@ -260,8 +260,8 @@ def test_the_full_sheet_shortcut_finds_the_same_spot_as_the_fft(monkeypatch):
     for k, piece in enumerate(random_pieces(6, 40)[1:]):
         grown = nz._geometry(piece, k).buffer(1.5, join_style="mitre", mitre_limit=1.0)
         for shape in nz._shapes(grown, (0, 90, 180, 270), 1.0):
-            by_fft = nz._fit(nz._Open(occ, []), shape, (120, 180))
-            shortcut = nz._Open(occ, [], room=nz._room(occ))
-            assert nz._fit(shortcut, shape, (120, 180)) == by_fft
+            by_fft = nz._fit(nz._Bin(600, 400, occ, (120, 180)), shape)
+            shortcut = nz._Bin(600, 400, occ, (120, 180), room=nz._room(occ))
+            assert nz._fit(shortcut, shape) == by_fft
             checked += by_fft is not None
     assert checked > 20  # both outcomes were exercised
