@@ -91,7 +91,8 @@ for sheet in result.sheets:
         if not sheet.oversized:
             minx, miny, maxx, maxy = geom.bounds
             # The sheet's frame ends half a kerf outside the outline's cut.
-            least_margin = min(least_margin, min(minx, miny, sheet.width_mm - maxx, sheet.height_mm - maxy) - half)
+            edge = min(minx, miny, sheet.width_mm - maxx, sheet.height_mm - maxy)
+            least_margin = min(least_margin, edge - half)
     tree = shapely.STRtree(cuts)
     for a, b in tree.query(cuts, predicate="dwithin", distance=gap + 5).T:
         if a < b:  # a piece in another's hole is measured to that hole's cut
@@ -117,9 +118,15 @@ print(json.dumps({
 
 def _build(project: Path) -> Path:
     """Full build of a project with this checkout's code; its layers artifact folder."""
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(REPO), *filter(None, [os.environ.get("PYTHONPATH")])])}
+    env = {
+        **os.environ,
+        "PYTHONPATH": os.pathsep.join([str(REPO), *filter(None, [os.environ.get("PYTHONPATH")])]),
+    }
     proc = subprocess.run(
-        [sys.executable, "-m", "tactilemake", "-C", str(project), "build"], env=env, capture_output=True, text=True
+        [sys.executable, "-m", "tactilemake", "-C", str(project), "build"],
+        env=env,
+        capture_output=True,
+        text=True,
     )
     if proc.returncode != 0:
         raise SystemExit(f"building {project} failed ({proc.returncode}):\n{proc.stdout}{proc.stderr}")
@@ -152,7 +159,9 @@ def _bsds500(project: Path) -> None:
     shutil.copy(rd.EDGES, project / "specs" / rd.EDGES.name)
     points, _, _ = rd.seeds()
     areas = "".join(
-        f"  {n}: {{seed: [{x}, {y}], min_layer: {rd.FLOORS[n]}}}\n" if n in rd.FLOORS else f"  {n}: [{x}, {y}]\n"
+        f"  {n}: {{seed: [{x}, {y}], min_layer: {rd.FLOORS[n]}}}\n"
+        if n in rd.FLOORS
+        else f"  {n}: [{x}, {y}]\n"
         for n, (x, y) in points.items()
     )
     depth = "".join(f'  - "{d}"\n' for d in rd.DEPTH)
@@ -181,7 +190,10 @@ def prepare(case: str, work: Path) -> Path:
 
 
 def measure(layers: Path, source: Path, runs: int) -> dict:
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(source), *filter(None, [os.environ.get("PYTHONPATH")])])}
+    env = {
+        **os.environ,
+        "PYTHONPATH": os.pathsep.join([str(source), *filter(None, [os.environ.get("PYTHONPATH")])]),
+    }
     proc = subprocess.run(
         [sys.executable, "-c", MEASURE, str(layers), str(runs)], env=env, capture_output=True, text=True
     )
@@ -193,7 +205,9 @@ def measure(layers: Path, source: Path, runs: int) -> dict:
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--work", type=Path, default=Path(tempfile.gettempdir()) / "tactilemake-nesting")
-    p.add_argument("--source", type=Path, default=REPO, help="measure DIR/tactilemake (default: this checkout)")
+    p.add_argument(
+        "--source", type=Path, default=REPO, help="measure DIR/tactilemake (default: this checkout)"
+    )
     p.add_argument("--cases", nargs="+", choices=CASES, default=list(CASES))
     p.add_argument("--runs", type=int, default=2, help="nestings per case (median time; default 2)")
     p.add_argument("--json-out", type=Path, help="also write the figures here as JSON")
@@ -204,7 +218,18 @@ def main(argv: list[str] | None = None) -> int:
     results = {}
     for case in args.cases:
         results[case] = measure(prepare(case, args.work), source, args.runs)
-    head = ("case", "pieces", "sheets", "+own", "utilisation", "least gap", "least margin", "cpu s", "wall s", "same")
+    head = (
+        "case",
+        "pieces",
+        "sheets",
+        "+own",
+        "utilisation",
+        "least gap",
+        "least margin",
+        "cpu s",
+        "wall s",
+        "same",
+    )
     rows = [head]
     failed = False
     for case, r in results.items():

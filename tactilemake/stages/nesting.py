@@ -234,6 +234,8 @@ class _Bin:
     # None until a piece fails here.
     room: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None  # rows, cols, -depths
     room_used: int = 0  # occupied cells when room was taken
+    placed: list = field(default_factory=list)  # shapely geometry of each entry, on the sheet
+    walls: list = field(default_factory=list)  # each grown by the gap (mitred), with its edges
 
     def put(
         self, index: int, area: float, deg: float, dx: float, dy: float, mask, row: int, col: int
@@ -419,7 +421,7 @@ def _check_args(pieces, sheet_width_mm, sheet_height_mm, gap_mm, margin_mm, rota
         raise ValueError(
             f"margin_mm {margin_mm} leaves no room on a {sheet_width_mm} x {sheet_height_mm} mm sheet"
         )
-    angles: list[float] = []
+    angles = []
     for a in rotations:
         if not math.isfinite(a):
             raise ValueError(f"rotations must be finite angles in degrees, got {tuple(rotations)}")
@@ -427,7 +429,7 @@ def _check_args(pieces, sheet_width_mm, sheet_height_mm, gap_mm, margin_mm, rota
             angles.append(float(a))
     if not angles:
         raise ValueError("rotations must name at least one angle, got ()")
-    seen: dict[str, int] = {}
+    seen = {}
     for i, p in enumerate(pieces):
         if not isinstance(p.id, str) or not p.id:
             raise ValueError(f"pieces[{i}]: id must be a non-empty string, got {p.id!r}")
@@ -442,10 +444,59 @@ def mirrored_on_sheet(piece: Piece) -> bool:
     return piece.label is not None and piece.label.underside
 
 
+def _overlaps(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
+    return a[0] <= b[2] and b[0] <= a[2] and a[1] <= b[3] and b[1] <= a[3]
+
+
+def _rays(origins: np.ndarray, p: np.ndarray, q: np.ndarray, axis: int, sign: float) -> float:
+    """Least t >= 0 at which a point of ``origins`` moved by ``sign * t`` along ``axis`` meets an edge p -> q.
+
+    Edges parallel to the motion are skipped: a point sliding along one meets its end
+    points' rays from the other side instead.
+    """
+    other = 1 - axis
+    o = origins[:, None, :]  # (m, 1, 2)
+    a, b = p[None, :, :], q[None, :, :]  # (1, n, 2)
+    da = b[..., other] - a[..., other]
+    lo, hi = np.minimum(a[..., other], b[..., other]), np.maximum(a[..., other], b[..., other])
+    on = (o[..., other] >= lo) & (o[..., other] <= hi) & (da != 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        at = a[..., axis] + (o[..., other] - a[..., other]) * (b[..., axis] - a[..., axis]) / da
+    t = (at - o[..., axis]) * sign
+    t = np.where(on & (t >= -TOL_MM), t, np.inf)
+    return float(max(t.min(), 0.0)) if t.size else math.inf
+
+
+def _slide(p: np.ndarray, q: np.ndarray, wp: np.ndarray, wq: np.ndarray, axis: int, limit: float) -> float:
+    """How far the polygon of edges p -> q can move towards lower ``axis`` before touching the wall wp -> wq.
+
+    Only vertices and edges within reach of the motion (``limit``) take part.
+    """
+    other = 1 - axis
+    lo_o, hi_o = min(p[:, other].min(), q[:, other].min()), max(p[:, other].max(), q[:, other].max())
+    lo_a = min(p[:, axis].min(), q[:, axis].min()) - limit
+    wall_near = (np.maximum(wp[:, other], wq[:, other]) >= lo_o) & (
+        np.minimum(wp[:, other], wq[:, other]) <= hi_o
+    )
+    wall_near &= np.minimum(wp[:, axis], wq[:, axis]) <= max(p[:, axis].max(), q[:, axis].max())
+    wall_near &= np.maximum(wp[:, axis], wq[:, axis]) >= lo_a
+    wp, wq = wp[wall_near], wq[wall_near]
+    if not len(wp):
+        return math.inf
+    # The piece's vertices move by -t; the wall's vertices, seen from the piece, by +t.
+    pv = p[
+        (p[:, other] >= min(wp[:, other].min(), wq[:, other].min()))
+        & (p[:, other] <= max(wp[:, other].max(), wq[:, other].max()))
+    ]
+    t1 = _rays(pv, wp, wq, axis, -1.0) if len(pv) else math.inf
+    t2 = _rays(np.concatenate([wp, wq]), p, q, axis, 1.0)
+    return min(t1, t2)
+
+
 class _Nester:
     """State of one nest_pieces call: the sheets so far, and per piece its rasters."""
 
-    def __init__(self, pieces, geoms, angles, *, width, height, gap, margin, res, fill_holes):
+    def __init__(self, pieces, geoms, angles, *, width, height, gap, margin, res, fill_holes) -> None:
         import scipy.fft as sf
 
         self.pieces, self.geoms, self.angles = pieces, geoms, angles
@@ -541,9 +592,59 @@ class _Nester:
         return best
 
     def put(self, b: _Bin, i: int, shape: _Shape, row: int, col: int) -> None:
+        """Put piece i where the raster found room, then slide it left and up to exact contact."""
         dx = self.origin + (col - shape.j0) * self.res + shape.shift[0]
         dy = self.origin + (row - shape.i0) * self.res + shape.shift[1]
-        b.put(i, self.geoms[i].area, shape.rotation_deg, dx, dy, shape.mask, row, col)
+        moved = self._compact(b, i, shape.rotation_deg, dx, dy)
+        if moved == (dx, dy):
+            b.put(i, self.geoms[i].area, shape.rotation_deg, dx, dy, shape.mask, row, col)
+            self._record(b, i, shape.rotation_deg, dx, dy)
+        else:
+            self._put_exact(b, i, shape.rotation_deg, *moved)
+
+    def _record(self, b: _Bin, i: int, deg: float, dx: float, dy: float) -> None:
+        import shapely
+
+        g = _move(self.geoms[i], deg, (dx, dy))
+        b.placed.append(g)
+        if self.gap > 0:
+            wall = g.buffer(self.gap, join_style="mitre", mitre_limit=1.0)
+            b.walls.append((wall, *_edges(wall)))
+        else:
+            b.walls.append((g, *_edges(g)))
+        shapely.prepare(g)
+
+    def _compact(self, b: _Bin, i: int, deg: float, dx: float, dy: float) -> tuple[float, float]:
+        """The position after sliding a piece left, then up, as far as the others allow.
+
+        The raster leaves up to two cells between neighbours; each slide goes to exact contact
+        with the neighbours grown by the gap (mitred, so straight edges end exactly ``gap``
+        apart), by casting rays from the vertices of each polygon onto the edges of the
+        other. A slide that the exact distances do not confirm is not made.
+        """
+        import shapely
+
+        piece = _move(self.geoms[i], deg, (dx, dy))
+        for axis in (0, 1):
+            lo = piece.bounds[axis]
+            t = lo - self.margin  # as far as the margin
+            if t <= TOL_MM:
+                continue
+            minx, miny, maxx, maxy = piece.bounds
+            box = (minx - t, miny, maxx, maxy) if axis == 0 else (minx, miny - t, maxx, maxy)
+            near = [k for k, w in enumerate(b.walls) if _overlaps(w[0].bounds, box)]
+            p, q = _edges(piece)
+            for k in near:
+                _, wp, wq = b.walls[k]
+                t = min(t, _slide(p, q, wp, wq, axis, t))
+            if t <= TOL_MM:
+                continue
+            step = (-t, 0.0) if axis == 0 else (0.0, -t)
+            moved = shapely.transform(piece, lambda xy, st=step: xy + st)
+            if any(shapely.distance(moved, b.placed[k]) < self.gap - TOL_MM for k in near):
+                continue
+            piece, dx, dy = moved, dx + step[0], dy + step[1]
+        return dx, dy
 
     def open_own(self, i: int) -> None:
         """A sheet made to measure for an oversized piece, in its rotation with the smallest bounding box."""
@@ -565,12 +666,10 @@ class _Nester:
         """Put a piece at an exact position, marking the cells its grown outline reaches there."""
         cells, i0, j0 = _raster(_move(self.grown(i), deg, (dx - self.origin, dy - self.origin)), self.res)
         rows, cols = b.occ.shape
-        mask = np.zeros((rows, cols), dtype=bool)
         r0, c0 = max(i0, 0), max(j0, 0)
-        r1, c1 = min(i0 + cells.shape[0], rows), min(j0 + cells.shape[1], cols)
-        if r1 > r0 and c1 > c0:
-            mask[r0:r1, c0:c1] = cells[r0 - i0 : r1 - i0, c0 - j0 : c1 - j0]
-        b.put(i, self.geoms[i].area, deg, dx, dy, mask, 0, 0)
+        r1, c1 = max(min(i0 + cells.shape[0], rows), r0), max(min(j0 + cells.shape[1], cols), c0)
+        b.put(i, self.geoms[i].area, deg, dx, dy, cells[r0 - i0 : r1 - i0, c0 - j0 : c1 - j0], r0, c0)
+        self._record(b, i, deg, dx, dy)
 
     def open_standard(self, i: int, later: Sequence[int]) -> None:
         """A new standard sheet for piece i, in the rotation that lets most of ``later`` follow it.
@@ -709,11 +808,9 @@ def nest_pieces(
     bins = [b for b in nester.bins if not b.own] + [b for b in nester.bins if b.own]
     sheets = []
     for k, b in enumerate(bins):
-        placements = tuple(
-            Placement(pieces[i].id, k, deg, dx, dy, mirrored[i]) for i, deg, dx, dy in b.entries
-        )
+        on_sheet = tuple(Placement(pieces[i].id, k, deg, dx, dy, mirrored[i]) for i, deg, dx, dy in b.entries)
         util = math.fsum(b.areas_mm2) / (b.width_mm * b.height_mm)
-        sheets.append(Sheet(k, b.width_mm, b.height_mm, placements, util, b.own))
+        sheets.append(Sheet(k, b.width_mm, b.height_mm, on_sheet, util, b.own))
     index = {p.id: i for i, p in enumerate(pieces)}
     placements = [p for s in sheets for p in s.placements]
     _check([geoms[index[p.id]] for p in placements], placements, sheets, gap_mm, margin_mm)

@@ -240,7 +240,7 @@ def test_odd_piece_ids_are_made_safe_for_xml_and_dxf(tmp_path):
 
 def l_shape(x=0.0, y=0.0):
     """An L: no mirror symmetry, so a mirrored placement shows."""
-    return np.array([[0, 0], [80, 0], [80, 20], [20, 20], [20, 60], [0, 60]], dtype=float) + [x, y]
+    return np.array([[0, 0], [80, 0], [80, 20], [20, 20], [20, 60], [0, 60]], dtype=float) + np.array([x, y])
 
 
 def test_a_piece_numbered_on_its_underside_is_nested_and_cut_mirrored(tmp_path):

@@ -1,3 +1,4 @@
+import dataclasses
 import math
 
 import numpy as np
@@ -265,3 +266,127 @@ def test_the_full_sheet_shortcut_finds_the_same_spot_as_the_fft(monkeypatch):
             assert nz._fit(shortcut, shape) == by_fft
             checked += by_fft is not None
     assert checked > 20  # both outcomes were exercised
+
+
+def test_scanline_raster_marks_exactly_the_cells_a_shape_reaches():
+    from tactilemake.stages import nesting as nz
+
+    # Oracle: every cell of the window tested with shapely, as the raster's docstring says.
+    for k, piece in enumerate(random_pieces(8, 12)):
+        geom = nz._move(nz._geometry(piece, k).buffer(1.1, join_style="mitre", mitre_limit=1.0), 17.0)
+        for res in (1.0, 0.7):
+            mask, i0, j0 = nz._raster(geom, res)
+            h, w = mask.shape
+            jj, ii = np.meshgrid(np.arange(-2, w + 2) + j0, np.arange(-2, h + 2) + i0)
+            x0, y0 = jj * res, ii * res
+            e = nz.EPS_MM
+            boxes = shapely.box(x0 + e, y0 + e, x0 + res - e, y0 + res - e)
+            want = shapely.intersects(geom, boxes) | shapely.contains_xy(geom, x0 + res / 2, y0 + res / 2)
+            got = np.zeros_like(want)
+            got[2 : 2 + h, 2 : 2 + w] = mask
+            np.testing.assert_array_equal(got, want)
+
+
+def test_a_new_sheet_turns_its_first_piece_so_the_next_one_fits_beside_it():
+    # Two combs 300 wide whose teeth interlock only when both lie on their sides: upright,
+    # each needs 300 of the 290 left beside the other. First fit puts the first one upright
+    # (least far right) and the second on a sheet of its own; looking ahead turns the first.
+    def comb(x_teeth):
+        pts = [[0, 0], [300, 0], [300, 200]]
+        for x in sorted(x_teeth, reverse=True):
+            pts += [[x + 30, 200], [x + 30, 330], [x, 330], [x, 200]]
+        return np.array([*pts, [0, 200]], dtype=float)
+
+    pieces = [Piece("a", comb([40, 160])), Piece("b", comb([100, 220]))]
+    nesting = nest_pieces(pieces)
+    assert len(nesting.sheets) == 1
+    assert nesting.placement("a").rotation_deg in (90.0, 270.0)
+    assert_valid_layout(pieces, nesting, gap=3.0, margin=5.0)
+    from tactilemake.stages import nesting as nz
+
+    old = nz.LOOKAHEAD
+    try:
+        nz.LOOKAHEAD = 0
+        assert len(nest_pieces(pieces).sheets) == 2
+    finally:
+        nz.LOOKAHEAD = old
+
+
+def test_small_pieces_fill_the_sheet_made_for_an_oversized_one():
+    # An oversized frame with a large hole: the small squares go into its hole, beside
+    # nothing else, and no standard sheet is opened.
+    frame = Piece("frame", rect(700, 300), (rect(600, 200, 50, 50),))
+    squares = [Piece(f"s{k}", rect(90, 90)) for k in range(6)]
+    nesting = nest_pieces([frame, *squares])
+    assert nesting.oversized == ("frame",)
+    (sheet,) = nesting.sheets
+    assert sheet.oversized and (sheet.width_mm, sheet.height_mm) == (710.0, 310.0)
+    assert [p.id for p in sheet.placements] == ["frame", *(f"s{k}" for k in range(6))]
+    hole = Polygon(place(frame.holes[0], nesting.placement("frame")))
+    for k in range(6):
+        inner = placed_polygon(squares[k], nesting.placement(f"s{k}"))
+        assert inner.within(hole) and hole.exterior.distance(inner) >= 3.0 - 1e-9
+    assert_valid_layout([frame, *squares], nesting, gap=3.0, margin=5.0)
+    assert sheet.utilisation == pytest.approx((210000 - 120000 + 6 * 8100) / (710 * 310))
+
+
+def test_pieces_numbered_underneath_are_nested_mirrored_and_keep_their_gaps():
+    from tactilemake.core.artifacts import Label
+
+    pieces = random_pieces(9, 40)
+    pieces = [
+        dataclasses.replace(p, label=Label(p.id, *p.outer[0], 3.0, underside=k % 2 == 0))
+        for k, p in enumerate(pieces)
+    ]
+    nesting = nest_pieces(pieces, gap_mm=2.2, margin_mm=5.1)
+    for k, p in enumerate(pieces):
+        assert nesting.placement(p.id).mirrored == (k % 2 == 0)
+    assert_valid_layout(pieces, nesting, gap=2.2, margin=5.1)
+
+
+def test_the_nest_task_keeps_material_margin_mm_from_the_edge_and_gaps_between_cuts():
+    from types import SimpleNamespace
+
+    from tactilemake.core.artifacts import LayerSet
+    from tactilemake.stages.cutorder import offset_cuts
+    from tactilemake.tasks import nest
+
+    pieces = tuple(Piece(f"s{k}", rect(100, 100)) for k in range(4))
+    layers = LayerSet(300, 300, pieces, tuple(p.id for p in pieces))
+    ctx = SimpleNamespace(job=SimpleNamespace(task="t:nest"), warn=print)
+    for offset_kerf in (False, True):
+        params = nest.Params(kerf_mm=0.2, spacing_mm=2.0, margin_mm=5.0, offset_kerf=offset_kerf)
+        nesting = nest.run(ctx, params, layers)
+        assert (nesting.kerf_mm, nesting.cut_offset_mm) == (0.2, 0.1 if offset_kerf else 0.0)
+        cut = [offset_cuts(p, nesting.cut_offset_mm) for p in pieces]
+        polys = [placed_polygon(c, nesting.placement(c.id)) for c in cut]
+        # The burn reaches half a kerf beyond the cut path: it ends exactly 5 mm from the edge.
+        assert min(min(p.bounds[:2]) for p in polys) - 0.1 == pytest.approx(5.0, abs=1e-9)
+        gaps = [a.distance(b) for i, a in enumerate(polys) for b in polys[i + 1 :]]
+        assert min(gaps) == pytest.approx(2.2, abs=1e-9)  # squares on the grid: exactly kerf + spacing
+        # With offset_kerf the cut squares are 100.2 wide: the pieces come out 100 wide.
+        assert polys[0].bounds[2] - polys[0].bounds[0] == pytest.approx(100.2 if offset_kerf else 100.0)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"rotation_step_deg": 70.0}, "rotation_step_deg 70 does not divide 360; use e.g. 90, 45, 30 or 15"),
+        ({"rotation_step_deg": 0.0}, "greater than 0"),
+    ],
+)
+def test_nest_params_reject_a_step_that_does_not_divide_a_turn(kwargs, message):
+    from pydantic import ValidationError
+
+    from tactilemake.tasks import nest
+
+    with pytest.raises(ValidationError, match=message):
+        nest.Params(**kwargs)
+
+
+def test_rotation_steps_give_the_angles_tried():
+    from tactilemake.tasks import nest
+
+    assert nest.rotations(nest.Params()) == (0.0, 90.0, 180.0, 270.0)
+    assert nest.rotations(nest.Params(rotation_step_deg=45.0)) == tuple(45.0 * k for k in range(8))
+    assert nest.rotations(nest.Params(rotate=False, rotation_step_deg=45.0)) == (0.0,)
