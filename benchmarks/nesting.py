@@ -22,7 +22,9 @@
    spacing_mm`` from every other on its sheet, material at least ``margin_mm`` from the sheet
    edge, with the kerf counted), and that the runs gave byte-identical nestings.
 
-Prints one row per case: standard and made-to-measure sheets, utilisation, the least gap and
+Prints one row per case: standard and made-to-measure sheets, utilisation (piece area over
+all sheet area, as the manifest reports it), utilisation with the offcut back (the strip of
+the last standard sheet right of its pieces and margin returned to stock), the least gap and
 margin measured, CPU and wall seconds of ``nest`` (median of the runs). Exits 1 if a layout is
 invalid or runs differ.
 """
@@ -80,6 +82,7 @@ gap = params.kerf_mm + params.spacing_mm
 half = params.kerf_mm / 2
 offset = getattr(params, "offset_kerf", False)
 least_gap, least_margin = math.inf, math.inf
+reach = {}  # standard sheet -> right-most x of its cut paths
 for sheet in result.sheets:
     cuts = []  # per piece, the region inside its cut paths: outline and holes as the beam follows them
     for pl in sheet.placements:
@@ -92,17 +95,27 @@ for sheet in result.sheets:
             minx, miny, maxx, maxy = geom.bounds
             # The sheet's frame ends half a kerf outside the outline's cut.
             edge = min(minx, miny, sheet.width_mm - maxx, sheet.height_mm - maxy)
+            reach[sheet.index] = max(reach.get(sheet.index, 0.0), maxx)
             least_margin = min(least_margin, edge - half)
     tree = shapely.STRtree(cuts)
     for a, b in tree.query(cuts, predicate="dwithin", distance=gap + 5).T:
         if a < b:  # a piece in another's hole is measured to that hole's cut
             least_gap = min(least_gap, cuts[a].distance(cuts[b]))
 standard = [s for s in result.sheets if not s.oversized]
+# Material spent if the strip right of the last standard sheet's pieces (past the margin)
+# goes back to stock: pieces pile up against the left edge, so that strip is whole.
+spent = sum(s.width_mm * s.height_mm for s in result.sheets)
+if standard:
+    last = standard[-1]
+    used = min(last.width_mm, reach[last.index] + half + params.margin_mm)
+    spent -= (last.width_mm - used) * last.height_mm
+area = sum(s.utilisation * s.width_mm * s.height_mm for s in result.sheets)
 print(json.dumps({
     "pieces": len(layers.pieces),
     "sheets": len(standard),
     "oversized_sheets": len(result.sheets) - len(standard),
     "utilisation": result.utilisation,
+    "utilisation_offcut_back": area / spent,
     "gap_mm": gap,
     "least_gap_mm": least_gap,
     "least_margin_mm": least_margin,
@@ -195,7 +208,11 @@ def measure(layers: Path, source: Path, runs: int) -> dict:
         "PYTHONPATH": os.pathsep.join([str(source), *filter(None, [os.environ.get("PYTHONPATH")])]),
     }
     proc = subprocess.run(
-        [sys.executable, "-c", MEASURE, str(layers), str(runs)], env=env, capture_output=True, text=True
+        [sys.executable, "-c", MEASURE, str(layers), str(runs)],
+        env=env,
+        capture_output=True,
+        text=True,
+        cwd=layers,  # not a checkout: python -c puts the working directory first on sys.path
     )
     if proc.returncode != 0:
         raise SystemExit(f"nesting {layers} failed ({proc.returncode}):\n{proc.stderr}")
@@ -224,6 +241,7 @@ def main(argv: list[str] | None = None) -> int:
         "sheets",
         "+own",
         "utilisation",
+        "offcut back",
         "least gap",
         "least margin",
         "cpu s",
@@ -246,6 +264,7 @@ def main(argv: list[str] | None = None) -> int:
                 str(r["sheets"]),
                 str(r["oversized_sheets"]),
                 f"{100 * r['utilisation']:.1f} %",
+                f"{100 * r['utilisation_offcut_back']:.1f} %",
                 f"{r['least_gap_mm']:.3f} mm",
                 f"{r['least_margin_mm']:.3f} mm",
                 f"{statistics.median(r['cpu_s']):.2f}",

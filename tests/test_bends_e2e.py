@@ -186,10 +186,12 @@ def test_dxf_is_readable_with_cut_and_engrave_layers(built):
 
     doc = ezdxf.readfile(built.output / "sheets" / "sheet-01.dxf")
     entities = list(doc.modelspace())
-    layers = {e.dxf.layer for e in entities}
-    assert layers == {"CUT", "ENGRAVE"}
     pieces = layers_json(built)["pieces"]
-    cuts = [e for e in entities if e.dxf.layer == "CUT"]
+    # Every piece has its own cut layer (CUT_<id>); numbered ones an engrave layer too.
+    layers = {tuple(e.dxf.layer.split("_", 1)) for e in entities}
+    assert {kind for kind, _ in layers} == {"CUT", "ENGRAVE"}
+    assert {pid for kind, pid in layers if kind == "CUT"} == {p["id"] for p in pieces}
+    cuts = [e for e in entities if e.dxf.layer.startswith("CUT_")]
     # One closed outline per piece and hole, one open path per slit.
     assert len(cuts) == sum(1 + len(p["holes"]) + len(p["slits"]) for p in pieces)
     assert sum(e.closed for e in cuts) == sum(1 + len(p["holes"]) for p in pieces)

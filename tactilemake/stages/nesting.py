@@ -53,6 +53,8 @@ LOOKAHEAD = 3
 LOOKAHEAD_SCAN = 12
 #: Share of a sheet's cells filled since its free cells were ranked that makes them be ranked again.
 ROOM_REFRESH = 0.02
+#: Longest slide to exact contact, in cells of the raster.
+SLIDE_CELLS = 3
 #: Most cells (candidates x mask cells) worth testing one by one instead of by FFT.
 DIRECT_CELLS = 2_000_000
 
@@ -489,7 +491,10 @@ def _slide(p: np.ndarray, q: np.ndarray, wp: np.ndarray, wq: np.ndarray, axis: i
         & (p[:, other] <= max(wp[:, other].max(), wq[:, other].max()))
     ]
     t1 = _rays(pv, wp, wq, axis, -1.0) if len(pv) else math.inf
-    t2 = _rays(np.concatenate([wp, wq]), p, q, axis, 1.0)
+    band = (np.maximum(p[:, other], q[:, other]) >= min(wp[:, other].min(), wq[:, other].min())) & (
+        np.minimum(p[:, other], q[:, other]) <= max(wp[:, other].max(), wq[:, other].max())
+    )
+    t2 = _rays(np.unique(np.concatenate([wp, wq]), axis=0), p[band], q[band], axis, 1.0)
     return min(t1, t2)
 
 
@@ -627,7 +632,9 @@ class _Nester:
         piece = _move(self.geoms[i], deg, (dx, dy))
         for axis in (0, 1):
             lo = piece.bounds[axis]
-            t = lo - self.margin  # as far as the margin
+            # As far as the margin, and no further than the raster can have left free (one
+            # cell of each conservative raster, one of the grid's step).
+            t = min(lo - self.margin, SLIDE_CELLS * self.res)
             if t <= TOL_MM:
                 continue
             minx, miny, maxx, maxy = piece.bounds
