@@ -70,6 +70,8 @@ def test_outputs_take_the_recipe_values(project):
             "spacing_mm": 2.0,
             "margin_mm": 5.0,
             "rotate": True,
+            "rotation_step_deg": 90.0,
+            "offset_kerf": False,
             "resolution_mm": 1.0,
         },
         "sheets": {"cut_stroke_mm": 0.01, "engrave_stroke_mm": 0.2},
