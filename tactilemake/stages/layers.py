@@ -75,14 +75,15 @@ def _pairs(labels: np.ndarray, cut: np.ndarray | None = None) -> tuple[np.ndarra
 
     With ``cut``, pixel pairs where either pixel is a black border do not count.
     """
-    a = np.concatenate([labels[:, :-1].ravel(), labels[:-1, :].ravel()])
-    b = np.concatenate([labels[:, 1:].ravel(), labels[1:, :].ravel()])
-    diff = a != b
-    if cut is not None:
-        diff &= ~np.concatenate([(cut[:, :-1] | cut[:, 1:]).ravel(), (cut[:-1, :] | cut[1:, :]).ravel()])
-    lo, hi = np.minimum(a[diff], b[diff]).astype(np.int64), np.maximum(a[diff], b[diff]).astype(np.int64)
-    code, counts = np.unique(lo * (int(labels.max()) + 1) + hi, return_counts=True)
     n = int(labels.max()) + 1
+    codes = []
+    for a, b in ((np.s_[:, :-1], np.s_[:, 1:]), (np.s_[:-1, :], np.s_[1:, :])):
+        diff = labels[a] != labels[b]
+        if cut is not None:
+            diff &= ~(cut[a] | cut[b])
+        x, y = labels[a][diff], labels[b][diff]
+        codes.append(np.minimum(x, y).astype(np.int64) * n + np.maximum(x, y).astype(np.int64))
+    code, counts = np.unique(np.concatenate(codes), return_counts=True)
     return np.column_stack([code // n, code % n]), counts
 
 
@@ -211,38 +212,143 @@ def _pieces_of(
 
     if local is None and zone is None and apart is None:
         return ndimage.label(present, structure=FOUR)
-    link_h = present[:, :-1] & present[:, 1:]
-    link_v = present[:-1, :] & present[1:, :]
+    out = np.zeros(present.shape, dtype=np.int32)
+    box = _box(present)
+    if box is None:
+        return out, 0
+    # Everything happens inside the present pixels' bounding box; raster order is kept there.
+    (r0, r1), (c0, c1) = box
+    p = present[r0:r1, c0:c1]
+    link_h = p[:, :-1] & p[:, 1:]
+    link_v = p[:-1, :] & p[1:, :]
     if apart is not None:
-        link_h &= ~apart[0]
-        link_v &= ~apart[1]
+        link_h &= ~apart[0][r0:r1, c0 : c1 - 1]
+        link_v &= ~apart[1][r0 : r1 - 1, c0:c1]
     if zone is not None:
-        link_h &= zone[:, :-1] == zone[:, 1:]
-        link_v &= zone[:-1, :] == zone[1:, :]
+        z = zone[r0:r1, c0:c1]
+        link_h &= z[:, :-1] == z[:, 1:]
+        link_v &= z[:-1, :] == z[1:, :]
     joined_h, joined_v = link_h, link_v
     if local is not None:
-        joined_h = link_h & (np.abs(local[:, :-1] - local[:, 1:]) < CUT_STEP)
-        joined_v = link_v & (np.abs(local[:-1, :] - local[1:, :]) < CUT_STEP)
-    # The pixel graph as an image on a grid twice as fine: pixels at even (row, col), the
-    # links between them in between. Its 4-connected components are the pieces, and scipy
-    # numbers them in raster order of their first pixel, which is always a pixel node.
-    rows, cols = present.shape
-    fine = np.zeros((2 * rows - 1, 2 * cols - 1), dtype=bool)
-    fine[::2, ::2] = present
-    fine[::2, 1::2] = joined_h
-    fine[1::2, ::2] = joined_v
-    parts, n = ndimage.label(fine, structure=FOUR)
-    del fine
-    lab = np.ascontiguousarray(parts[::2, ::2])
-    del parts
-    if n == 0 or min_part_px <= 1 or local is None:
-        return lab, n
+        h = local[r0:r1, c0:c1]
+        joined_h = link_h & (np.abs(h[:, :-1] - h[:, 1:]) < CUT_STEP)
+        joined_v = link_v & (np.abs(h[:-1, :] - h[1:, :]) < CUT_STEP)
+    lab, n = _linked_parts(p, joined_h, joined_v)
+    if n and min_part_px > 1 and local is not None:
+        lab, n = _merge_small(lab, n, link_h, link_v, min_part_px)
+    out[r0:r1, c0:c1] = lab
+    return out, n
+
+
+def _raster_order(first: np.ndarray, root: np.ndarray) -> tuple[np.ndarray, int]:
+    """Numbers 1.. for parts joined into groups, in raster order of each group's first pixel.
+
+    ``first`` (m + 1,) gives the flat index of each part's first pixel (entry 0, the
+    background, is ignored) and ``root`` (m + 1,) the group of each part, with ``root[0] = 0``.
+    Returns the (m + 1,) int32 new number of each part (0 for the background) and the count.
+    """
+    first_of = np.full(len(root), np.iinfo(np.int64).max, dtype=np.int64)
+    np.minimum.at(first_of, root[1:], first[1:])
+    groups = np.flatnonzero(first_of < np.iinfo(np.int64).max)
+    number = np.zeros(len(root), dtype=np.int32)
+    number[groups[np.argsort(first_of[groups], kind="stable")]] = np.arange(1, len(groups) + 1)
+    number[0] = 0
+    return number[root], len(groups)
+
+
+def _box(mask: np.ndarray) -> tuple[tuple[int, int], tuple[int, int]] | None:
+    """Row and column ranges [start, stop) of the true pixels of ``mask``, or None."""
+    rows = np.flatnonzero(mask.any(axis=1))
+    if not len(rows):
+        return None
+    cols = np.flatnonzero(mask[rows[0] : rows[-1] + 1].any(axis=0))
+    return (int(rows[0]), int(rows[-1]) + 1), (int(cols[0]), int(cols[-1]) + 1)
+
+
+def _first_pixels(lab: np.ndarray) -> np.ndarray:
+    """(n + 1,) flat index of the first pixel of each label of ``ndimage.label``'s output.
+
+    scipy numbers components in raster order of their first pixel, so label k first appears
+    where the running maximum of the labels in raster order steps up to k.
+    """
+    peak = np.maximum.accumulate(lab.ravel())
+    steps = np.flatnonzero(peak[1:] != peak[:-1]) + 1
+    if peak.size and peak[0] > 0:
+        steps = np.concatenate([[0], steps])
+    return np.concatenate([[0], steps]).astype(np.int64)
+
+
+def _roots(count: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(count,) smallest node of the connected component of every node 0..count-1, edges a-b.
+
+    Roots hook onto the smaller root across every edge that still joins two trees, then paths
+    are halved until every node points at its root; each round merges every tree that has an
+    edge with at least one other, so the rounds are logarithmic in the number of nodes.
+    """
+    parent = np.arange(count, dtype=np.int64)
+    while True:
+        pa, pb = parent[a], parent[b]
+        apart = pa != pb
+        if not apart.any():
+            return parent
+        a, b = a[apart], b[apart]
+        np.minimum.at(parent, np.maximum(pa[apart], pb[apart]), np.minimum(pa[apart], pb[apart]))
+        while True:
+            up = parent[parent]
+            if np.array_equal(up, parent):
+                break
+            parent = up
+
+
+def _linked_parts(p: np.ndarray, joined_h: np.ndarray, joined_v: np.ndarray) -> tuple[np.ndarray, int]:
+    """Components of the graph of present pixels ``p`` and the links kept between them.
+
+    The components of ``p`` alone are right except around a link that is cut: the pixels at
+    either end of one become nodes of their own, the rest keep the labels of the components
+    they form, and the kept links at those nodes join them into the pieces. Numbered in raster
+    order of their first pixel, as a labelling of the pixel graph on a grid twice as fine.
+    """
+    from scipy import ndimage
+
+    ends = np.zeros(p.shape, dtype=bool)  # pixels at either end of a cut link
+    cut_h = p[:, :-1] & p[:, 1:] & ~joined_h
+    cut_v = p[:-1, :] & p[1:, :] & ~joined_v
+    ends[:, :-1] |= cut_h
+    ends[:, 1:] |= cut_h
+    ends[:-1, :] |= cut_v
+    ends[1:, :] |= cut_v
+    if not ends.any():
+        lab, n = ndimage.label(p, structure=FOUR)
+        return lab, int(n)
+    node, m = ndimage.label(p & ~ends, structure=FOUR)
+    at = np.flatnonzero(ends)  # the end pixels, nodes m + 1 .. m + len(at)
+    first = np.concatenate([_first_pixels(node), at])
+    node.ravel()[at] = np.arange(m + 1, m + 1 + len(at), dtype=node.dtype)
+    # Kept links with an end pixel on one side; the others lie inside one of the m components.
+    near_h = joined_h & (ends[:, :-1] | ends[:, 1:])
+    near_v = joined_v & (ends[:-1, :] | ends[1:, :])
+    a = np.concatenate([node[:, :-1][near_h], node[:-1, :][near_v]]).astype(np.int64)
+    b = np.concatenate([node[:, 1:][near_h], node[1:, :][near_v]]).astype(np.int64)
+    number, n = _raster_order(first, _roots(m + 1 + len(at), a, b))
+    return number[node], n
+
+
+def _merge_small(
+    lab: np.ndarray, n: int, link_h: np.ndarray, link_v: np.ndarray, min_part_px: int
+) -> tuple[np.ndarray, int]:
+    """Join every part under ``min_part_px`` pixels to the larger part it shares the longest
+    linked border with (the lowest-numbered on a tie); parts renumbered in raster order."""
     sizes = np.bincount(lab.ravel(), minlength=n + 1)
     small = sizes < min_part_px
     small[0] = False
-    # A small part joins the larger part it shares the longest linked border with.
-    a = np.concatenate([lab[:, :-1][link_h], lab[:-1, :][link_v]]).astype(np.int64)
-    b = np.concatenate([lab[:, 1:][link_h], lab[1:, :][link_v]]).astype(np.int64)
+    if not small.any():
+        return lab, n
+    # Only links touching a small part count.
+    tiny = small[lab]
+    near_h = link_h & (tiny[:, :-1] | tiny[:, 1:])
+    near_v = link_v & (tiny[:-1, :] | tiny[1:, :])
+    a = np.concatenate([lab[:, :-1][near_h], lab[:-1, :][near_v]]).astype(np.int64)
+    b = np.concatenate([lab[:, 1:][near_h], lab[1:, :][near_v]]).astype(np.int64)
     a, b = np.concatenate([a, b]), np.concatenate([b, a])
     pick = small[a] & ~small[b]
     if not pick.any():
@@ -256,18 +362,9 @@ def _pieces_of(
             best[src] = (k, dst)
     for src, (_, dst) in best.items():
         target[src] = dst
-    return _raster_order(target[lab])
-
-
-def _raster_order(lab: np.ndarray) -> tuple[np.ndarray, int]:
-    """Renumber labels 1.. in raster order of their first pixel (reading order)."""
-    flat = lab.ravel()
-    ids, firsts = np.unique(flat, return_index=True)
-    keep = ids > 0
-    ids = ids[keep][np.argsort(firsts[keep])]
-    remap = np.zeros(int(lab.max()) + 1, dtype=np.int32)
-    remap[ids] = np.arange(1, len(ids) + 1)
-    return remap[lab], len(ids)
+    # Parts are numbered in raster order, so a group's first pixel is that of its lowest part.
+    number, groups = _raster_order(np.arange(n + 1, dtype=np.int64), target)
+    return number[lab], groups
 
 
 #: One part of a layer: (role, present (H, W) bool, local height or None, zones or None).
@@ -283,51 +380,71 @@ def layer_maps(
     part, their local height (None where the part is flat everywhere) and zones that no piece
     may span (None: no such limit).
     """
-    from scipy import ndimage
-
     n = int(labels.max()) + 1
     base_of = np.full(n, -1, dtype=np.int64)
     sheet_of = np.zeros(n, dtype=np.int32)
     for i, s in enumerate(groups, start=1):
         base_of[list(s.labels)] = s.base
         sheet_of[list(s.labels)] = i
-    in_group = base_of[labels] >= 0  # (H, W) bool
     # Flat areas outside bend groups: integer heights, compared as integers.
-    flat_h = np.where(in_group, -1, np.floor(relief + LIFT_EPS)).astype(np.int32)
-    top_index = int(flat_h.max())
+    flat_h = np.floor(relief + LIFT_EPS).astype(np.int32)
     box = None
     if groups:
-        box = ndimage.find_objects(in_group.astype(np.uint8))[0]
-        g_in = in_group[box]
-        gid = sheet_of[labels[box]]
-        base = base_of[labels[box]].astype(np.float32)
-        b = thickness.astype(np.float32)[labels[box]]
+        # Layers fit 16 bits (unless the heights are absurd).
+        span = max(int(flat_h.max()), -int(flat_h.min()), int(base_of.max() + thickness.max())) + 2
+        small = np.int16 if span < np.iinfo(np.int16).max else np.int32
+        (r0, r1), (c0, c1) = _box((base_of >= 0)[labels]) or ((0, 0), (0, 0))
+        box = (slice(r0, r1), slice(c0, c1))
+        lab = labels[box]
+        g_in = base_of[lab] >= 0
+        flat_h[box][g_in] = -1
+        # Per pixel of the groups' box, as integers: the sheets lie on layers first..last
+        # (base .. base + b), and need support up to layer lift (the floor of the height less
+        # b, less 1). Outside the groups, first and last lie above every layer, lift below.
+        first = base_of[lab].astype(small)
+        b = thickness[lab].astype(small)
         h = relief[box]
-        lifted = h - b - 1 + LIFT_EPS  # a sheet needs support up to here
-        sheet = h - base - b  # local height of the bent sheets
+        sheet = h - first.astype(np.float32) - b.astype(np.float32)  # local height of the bent sheets
+        lift = np.floor(h - b.astype(np.float32) - 1 + LIFT_EPS).astype(small)
+        del h
+        last = first + b
+        del b
+        never = np.iinfo(small).max
+        first[~g_in] = never
+        last[~g_in] = never
+        lift[~g_in] = -1
+        del g_in
         top_index = max(
-            top_index, int(max(s.base for s in groups) + thickness.max()), int(np.floor(lifted[g_in].max()))
+            int(flat_h.max()), int(max(s.base for s in groups) + thickness.max()), int(lift.max())
         )
+        gid = sheet_of[lab]
+        del lab
+    else:
+        top_index = int(flat_h.max())
 
     def maps(level: int) -> list[Part]:
         main = flat_h >= level
         if box is None:
             return [("main", main, None, None)]
-        within = g_in & (base <= level) & (level <= base + b)
-        main[box] |= within | (g_in & (lifted >= level))
-        local = np.zeros(main.shape, dtype=np.float32)
-        local[box][within] = sheet[within]
+        within = (first <= level) & (level <= last)
+        lifted = lift >= level
+        main[box] |= within | lifted
         support = np.zeros(main.shape, dtype=bool)
-        support[box] = within & (lifted >= level)
-        bent = bool(np.abs(local[box][within]).max() > 1e-6) if within.any() else False
+        support[box] = within & lifted
+        rise = sheet[within]
+        local = None
+        if rise.size and np.abs(rise).max() > 1e-6:
+            local = np.zeros(main.shape, dtype=np.float32)
+            local[box][within] = rise
+        del rise
         # Above its base layer, a group's flat parts lie under its raised sheet, which may cover
         # areas outside the group on its base layer: joined to those, a piece would interlock.
-        zone = np.zeros(main.shape, dtype=np.int32)
-        zone[box] = np.where(g_in & ~within & (level > base), gid, 0)
-        return [
-            ("main", main, local if bent else None, zone if zone.any() else None),
-            ("support", support, None, None),
-        ]
+        above = last < level
+        zone = None
+        if above.any():
+            zone = np.zeros(main.shape, dtype=np.int32)
+            zone[box] = np.where(above, gid, 0)
+        return [("main", main, local, zone), ("support", support, None, None)]
 
     return top_index + 1, maps
 
