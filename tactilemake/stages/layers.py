@@ -256,6 +256,25 @@ def _raster_order(first: np.ndarray, root: np.ndarray) -> tuple[np.ndarray, int]
     return number[root], len(groups)
 
 
+def _support_top(base: np.ndarray, sheet: np.ndarray) -> np.ndarray:
+    """The highest layer under each pixel's lowest sheet: the floor of its bottom, less 1.
+
+    A support on layer L reaches ``L + 1``; it may stand LIFT_EPS into the sheet, whose bottom
+    is ``base + sheet`` as the layers are stacked again (float32, as :func:`plan_assembly`
+    sees it). Decided in float64 on that very number: in float32, ``h - b - 1 + LIFT_EPS``
+    rounds up to the next layer for a height just over LIFT_EPS under it (5.9998999 + 1e-4
+    becomes 6.0), and a support then stands 1.0014e-4 into the sheet, beyond the check's
+    STACK_EPS (1e-4). Rows in bands, to keep the float64 copies small.
+    """
+    out = np.empty(base.shape, dtype=np.float64)
+    band = max(1, 1_000_000 // max(1, base.shape[1]))
+    for r in range(0, base.shape[0], band):
+        rows = slice(r, r + band)
+        bottom = (base[rows].astype(np.float32) + sheet[rows]).astype(np.float64)
+        np.floor(bottom - 1 + LIFT_EPS, out=out[rows])
+    return out
+
+
 def _box(mask: np.ndarray) -> tuple[tuple[int, int], tuple[int, int]] | None:
     """Row and column ranges [start, stop) of the true pixels of ``mask``, or None."""
     rows = np.flatnonzero(mask.any(axis=1))
@@ -399,14 +418,14 @@ def layer_maps(
         g_in = base_of[lab] >= 0
         flat_h[box][g_in] = -1
         # Per pixel of the groups' box, as integers: the sheets lie on layers first..last
-        # (base .. base + b), and need support up to layer lift (the floor of the height less
-        # b, less 1). Outside the groups, first and last lie above every layer, lift below.
+        # (base .. base + b), and need support up to layer lift. Outside the groups, first and
+        # last lie above every layer, lift below.
         first = base_of[lab].astype(small)
         b = thickness[lab].astype(small)
         h = relief[box]
         sheet = h - first.astype(np.float32) - b.astype(np.float32)  # local height of the bent sheets
-        lift = np.floor(h - b.astype(np.float32) - 1 + LIFT_EPS).astype(small)
         del h
+        lift: np.ndarray = _support_top(first, sheet).astype(small)
         last = first + b
         del b
         never = np.iinfo(small).max

@@ -109,8 +109,9 @@ def run(ctx: TaskContext, params: Params, areas: AreaMap, heights: Heights, reli
         raise StageError(
             ctx.job.task,
             f"re-stacking the layers does not reproduce the relief (flat error "
-            f"{flat_err}, bend error {bend_err:.3f}, overlap {assembly.max_overlap:.3f}, "
-            f"gap {assembly.max_gap:.3f}, stretch {stretch:.3f} layers); this is a bug, please report it",
+            f"{flat_err}, bend error {bend_err:.3f}, overlap {assembly.max_overlap:.4g} (at most "
+            f"{STACK_EPS:g}), gap {assembly.max_gap:.4f} (under 1), stretch {stretch:.3f} layers); "
+            "this is a bug, please report it",
         )
     names = ["(border)", *areas.names]
     pieces = tuple(dataclasses.replace(p, supports=assembly.supports.get(p.id, ())) for p in result.pieces)

@@ -351,3 +351,27 @@ def test_a_black_border_around_a_bend_is_cut_even_where_heights_nearly_agree():
     result = extract_layers(labels, relief, heights, is_bend=is_bend, group=group, cut=cut, pixel_mm=1.0)
     layer0 = [p for p in result.pieces if p.layer == 0 and p.role == "main"]
     assert sorted(p.areas for p in layer0) == [("1", "2", "3"), ("4",)]
+
+
+def test_no_support_stands_into_a_sheet_a_hair_more_than_the_tolerance_under_a_layer():
+    """Issue 13: 100 bends on 6000 x 8000 failed the re-stacking check. The straight bend from
+    left (0) up to right (6), with one bend pixel at 5.99989986 (float32), 1.0014e-4 under
+    layer 6, and the one below it a float32 step higher, 9.966e-5 under it. In float32,
+    5.99989986 - 1 + LIFT_EPS rounds to 5.0, so a support on layer 5 reached 6.0, 1.0014e-4
+    into the sheet: over STACK_EPS (1e-4); the message read "overlap 0.000, gap 1.000" (0.9999,
+    rounded). That pixel lacks 1.0014e-4 of reaching layer 5's top, so layer 5 leaves it out,
+    and the largest overlap is the other pixel's, within the tolerance."""
+    labels = straight()
+    heights = np.array([0, 0, 0, 6])
+    relief = interpolate_bends(labels, heights, IS_BEND[:4], GROUP[:4])
+    short = np.float32(6 - 1.0014e-4)
+    relief[5, 28] = short
+    relief[6, 28] = np.nextafter(short, np.float32(7))
+    assert 6 - float(relief[5, 28]) > EPS > 6 - float(relief[6, 28])
+    result = extract_layers(labels, relief, heights, is_bend=IS_BEND[:4], group=GROUP[:4], pixel_mm=P)
+    layer5 = next(plab for level, role, plab, _ in result.stacks if (level, role) == (5, "main"))
+    assert layer5[5, 28] == 0 and layer5[6, 28] > 0
+    assert (layer5[:, 30:] > 0).all() and not layer5[:, :28].any()
+    asm = plan_assembly(result.pieces, result.stacks)
+    assert asm.max_overlap == pytest.approx(6 - float(relief[6, 28]), abs=1e-9)
+    assert asm.max_overlap <= EPS and asm.max_gap < 1
