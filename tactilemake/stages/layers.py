@@ -705,24 +705,36 @@ def _stretch(plab: np.ndarray, local: np.ndarray | None, apart, cut: np.ndarray 
 
     if local is None or cut is None or not cut.any():
         return 0.0
-    box = ndimage.find_objects((cut & (plab > 0)).astype(np.uint8))
-    if not box:
-        return 0.0
-    rows, cols = box[0]
-    sl = (slice(max(rows.start - 64, 0), rows.stop + 64), slice(max(cols.start - 64, 0), cols.stop + 64))
-    lab, black, h = plab[sl], cut[sl], local[sl]
-    _, (ir, ic) = ndimage.distance_transform_edt(black, return_indices=True)
-    worst = 0.0
-    for i, (a, b) in enumerate(((np.s_[:, :-1], np.s_[:, 1:]), (np.s_[:-1, :], np.s_[1:, :]))):
-        joined = (lab[a] == lab[b]) & (lab[a] > 0) & (black[a] | black[b])
-        jump = np.abs(h[a] - h[b])
-        joined &= jump < CUT_STEP
+    # Candidates first (no distance transform): joined links at a black pixel that step.
+    links = ((np.s_[:, :-1], np.s_[:, 1:]), (np.s_[:-1, :], np.s_[1:, :]))
+    candidates = []
+    for i, (a, b) in enumerate(links):
+        jump = np.abs(local[a] - local[b])
+        bad = (
+            (plab[a] == plab[b])
+            & (plab[a] > 0)
+            & (cut[a] | cut[b])
+            & (jump > STRETCH_EPS)
+            & (jump < CUT_STEP)
+        )
         if apart is not None:
-            joined &= ~apart[i][sl][: joined.shape[0], : joined.shape[1]]
-        apart_px = np.maximum(np.abs(ir[a] - ir[b]), np.abs(ic[a] - ic[b])) >= 2
-        bad = joined & apart_px & (jump > STRETCH_EPS)
+            bad &= ~apart[i]
+        candidates.append(bad)
+    if not (candidates[0].any() or candidates[1].any()):
+        return 0.0
+    # Only those whose two pixels' nearest open pixels lie apart (two sides of the border).
+    rows, cols = ndimage.find_objects(
+        (np.pad(candidates[0], ((0, 0), (0, 1))) | np.pad(candidates[1], ((0, 1), (0, 0)))).astype(np.uint8)
+    )[0]
+    sl = (slice(max(rows.start - 64, 0), rows.stop + 65), slice(max(cols.start - 64, 0), cols.stop + 65))
+    _, (ir, ic) = ndimage.distance_transform_edt(cut[sl], return_indices=True)
+    h = local[sl]
+    worst = 0.0
+    for i, (a, b) in enumerate(links):
+        bad = candidates[i][sl][: ir[a].shape[0], : ir[a].shape[1]]
+        bad = bad & (np.maximum(np.abs(ir[a] - ir[b]), np.abs(ic[a] - ic[b])) >= 2)
         if bad.any():
-            worst = max(worst, float(jump[bad].max()))
+            worst = max(worst, float(np.abs(h[a] - h[b])[bad].max()))
     return worst
 
 
