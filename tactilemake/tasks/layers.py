@@ -104,14 +104,21 @@ def run(ctx: TaskContext, params: Params, areas: AreaMap, heights: Heights, reli
         or bend_err > 1
         or assembly.max_overlap > STACK_EPS
         or assembly.max_gap >= 1
-        or stretch > 0
     ):
         raise StageError(
             ctx.job.task,
             f"re-stacking the layers does not reproduce the relief (flat error "
             f"{flat_err}, bend error {bend_err:.3f}, overlap {assembly.max_overlap:.4g} (at most "
-            f"{STACK_EPS:g}), gap {assembly.max_gap:.4f} (under 1), stretch {stretch:.3f} layers); "
+            f"{STACK_EPS:g}), gap {assembly.max_gap:.4f} (under 1) layers); "
             "this is a bug, please report it",
+        )
+    if stretch > 0:
+        # Not (yet) an error: the drawing may hold a black border whose middle the cut rule
+        # does not find; the workshop must know before cutting.
+        ctx.warn(
+            f"a piece keeps a black border joined whose two sides lie up to {stretch:.3f} layers "
+            "apart: the sheet would have to stretch there; close the border, or report it "
+            "(manifest: verify.max_stretch_layers)"
         )
     names = ["(border)", *areas.names]
     pieces = tuple(dataclasses.replace(p, supports=assembly.supports.get(p.id, ())) for p in result.pieces)
