@@ -99,12 +99,7 @@ def run(ctx: TaskContext, params: Params, areas: AreaMap, heights: Heights, reli
     flat_err = float(err[~bend_px].max()) if (~bend_px).any() else 0.0
     bend_err = float(err[bend_px].max()) if bend_px.any() else 0.0
     stretch = result.stretch
-    if (
-        flat_err > 0
-        or bend_err > 1
-        or assembly.max_overlap > STACK_EPS
-        or assembly.max_gap >= 1
-    ):
+    if flat_err > 0 or bend_err > 1 or assembly.max_overlap > STACK_EPS or assembly.max_gap >= 1:
         raise StageError(
             ctx.job.task,
             f"re-stacking the layers does not reproduce the relief (flat error "
