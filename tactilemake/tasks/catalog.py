@@ -18,6 +18,9 @@ from tactilemake.tasks.base import Stage, complete
 #: tactilemake's own stage modules. A new stage is a module in tactilemake/tasks/ and a line here.
 MODULES = (
     "tactilemake.tasks.areas",
+    "tactilemake.tasks.clusters",
+    "tactilemake.tasks.segment",
+    "tactilemake.tasks.segment_preview",
     "tactilemake.tasks.heights",
     "tactilemake.tasks.relief",
     "tactilemake.tasks.layers",

@@ -15,9 +15,11 @@ from __future__ import annotations
 
 from types import ModuleType
 
-from tactilemake.speclang.sources import edges
+from tactilemake.speclang.sources import edges, image
 
-KINDS: dict[str, ModuleType] = {m.KEY: m for m in (edges,)}
+#: Told apart by the first KEY found in the source mapping: an edge drawing may name its painting
+#: with ``image`` too, so ``edges`` comes first.
+KINDS: dict[str, ModuleType] = {m.KEY: m for m in (edges, image)}
 
 
 def kind_of(source: object) -> ModuleType:

@@ -1,0 +1,64 @@
+"""Source kind ``image``: a painting alone, segmented automatically (stages ``clusters`` and
+``segment``), with the corrections a person writes after looking at the segmentation preview.
+
+Seeds and contour points are (x, y) in the painting's pixels, y down: pixel (row, col) covers
+[col, col + 1) x [row, row + 1). The painting's size on the object is ``width_mm`` or
+``pixel_mm``, as for an edge PNG.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+from pydantic import Field
+
+from tactilemake.speclang.model import Frozen, Number, PositiveMM, at_least, at_most
+
+KEY = "image"
+DRAWING = "image"
+FILES = {"image": (".png", ".jpg", ".jpeg", ".tif", ".tiff"), "contours_svg": (".svg",)}
+
+#: (x, y) in the painting's pixels.
+Point = tuple[Number, Number]
+
+
+class Model(Frozen):
+    """``source: {image: painting.jpg, merge: [...], contours: [...], contours_svg: more.svg}``."""
+
+    image: str
+    #: Groups of seed points: the clusters under the seeds of one group become one area.
+    merge: tuple[Annotated[tuple[Point, ...], Field(min_length=2)], ...] = ()
+    #: Extra borders, each a polyline of at least two points.
+    contours: tuple[Annotated[tuple[Point, ...], Field(min_length=2)], ...] = ()
+    #: More extra borders: every shape of this SVG, in the painting's pixels as user units.
+    contours_svg: str | None = None
+
+
+#: The very fields of an edge drawing (sources/edges.py), so a spec reads alike whatever its
+#: source; written out because a kind module must not import its package (an import cycle).
+SPEC_FIELDS = {
+    "width_mm": (Annotated[PositiveMM, at_most(10_000.0)] | None, None),
+    "pixel_mm": (Annotated[Number, at_least(0.01), at_most(10.0)] | None, None),
+}
+
+
+def check(spec: Any) -> list[tuple[tuple[str | int, ...], str]]:
+    """(location, message) of each problem."""
+    if spec.width_mm is None and spec.pixel_mm is None:
+        return [(("pixel_mm",), "give pixel_mm, width_mm or both")]
+    return []
+
+
+def values(spec: Any) -> dict[str, Any]:
+    """What reading the painting depends on."""
+    return {"image": spec.source.image, "width_mm": spec.width_mm, "pixel_mm": spec.pixel_mm}
+
+
+def corrections(spec: Any) -> dict[str, Any]:
+    """The corrections as plain data."""
+    src = spec.source
+    return {
+        "merge": [[list(p) for p in group] for group in src.merge],
+        "contours": [[list(p) for p in line] for line in src.contours],
+        "contours_svg": src.contours_svg,
+    }
