@@ -19,7 +19,7 @@ from tactilemake.speclang.areas import Area
 
 TOP_KEYS = "areas, artist, depth, name, outputs, pixel_mm, source, title, width_mm, year"
 LDD = load_recipes().recipes["layered-depth-diagram"]
-OUTPUT_KEYS = ", ".join(sorted({"kind", "name", *LDD.parameter_names()}))
+OUTPUT_KEYS = ", ".join(sorted({"kind", "name", *LDD.parameter_names("edges")}))
 AREA_KEYS = ", ".join(sorted(Area.model_fields))
 HINT = "write 'a > b', 'a >2 b', 'a <1 b' or 'a = b'"
 

@@ -42,14 +42,15 @@ def plan_spec(spec: SpecFile, recipes: RecipeSet) -> list[PlannedTask]:
     """The tasks that build every output of ``spec``, upstream first."""
     stages = catalog()
     project = spec.project
-    drawing_field = f"source.{kind_of(spec.model.source).DRAWING}"
+    kind = kind_of(spec.model.source)
+    drawing_field = f"source.{kind.DRAWING}"
     by_config: dict[str, PlannedTask] = {}
     names: set[str] = set()
     tasks: list[PlannedTask] = []
     for output in spec.outputs:
         recipe = recipes.recipes[output.kind]
         made: list[tuple[type, PlannedTask]] = []  # artifact type -> its task, in recipe order
-        for step in recipe.stages:
+        for step in recipe.steps_for(kind.KEY):
             info = stages[step.stage]
             params = output.params[step.stage]
             values = info.values(spec)

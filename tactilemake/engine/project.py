@@ -59,10 +59,10 @@ def load_one(path: Path, project: Path, recipes: RecipeSet) -> SpecFile:
                     f"output kind {out.kind!r} needs a source with {want}",
                 )
             )
-        resolved, found = resolve_output(recipe, out, i, doc.line)
+        resolved, found = resolve_output(recipe, out, i, doc.line, source)
         problems += found
         outputs.append(resolved)
-        used.update({s.stage: stages[s.stage] for s in recipe.stages})
+        used.update({s.stage: stages[s.stage] for s in recipe.steps_for(source)})
     missing = sorted(
         {f for stage in used.values() for f in stage.REQUIRES if getattr(model, f, None) is None}
     )
@@ -119,7 +119,10 @@ def load_specs(project: Path, paths: list[Path]) -> tuple[list[SpecFile], Recipe
 def input_problems(spec: SpecFile, recipes: RecipeSet) -> list[Problem]:
     """The checks that read the input files (``tactilemake validate``), of every stage in use."""
     stages = catalog()
-    used = {s.stage: stages[s.stage] for out in spec.outputs for s in recipes.recipes[out.kind].stages}
+    kind = kind_of(spec.model.source).KEY
+    used = {
+        s.stage: stages[s.stage] for out in spec.outputs for s in recipes.recipes[out.kind].steps_for(kind)
+    }
     drawing = f"source.{kind_of(spec.model.source).DRAWING}"
     problems: list[Problem] = []
     for stage in used.values():

@@ -35,6 +35,17 @@ class Step(_Frozen):
     stage: str
     params: dict[str, Any] = Field(default_factory=dict)
     format: str | None = None
+    #: The source kinds the step runs for (``source:`` names one); naming neither: every kind.
+    sources: tuple[str, ...] = ()
+    source: str | None = None
+
+    @property
+    def accepts(self) -> tuple[str, ...]:
+        return self.sources or ((self.source,) if self.source else ())
+
+    def runs_for(self, kind: str | None) -> bool:
+        """Whether the step runs for a spec with a source of ``kind`` (None: any)."""
+        return kind is None or not self.accepts or kind in self.accepts
 
 
 class Recipe(_Frozen):
@@ -52,21 +63,27 @@ class Recipe(_Frozen):
     def accepts(self) -> tuple[str, ...]:
         return self.sources or ((self.source,) if self.source else ())
 
-    def step(self, stage: str) -> Step | None:
-        return next((s for s in self.stages if s.stage == stage), None)
+    def steps_for(self, kind: str | None) -> tuple[Step, ...]:
+        """The steps that run for a spec whose source is of ``kind`` (None: all of them)."""
+        return tuple(s for s in self.stages if s.runs_for(kind))
 
-    def targets(self, name: str) -> list[tuple[str, str]]:
-        """(stage, parameter) pairs a bare name or an alias sets."""
+    def step(self, stage: str, kind: str | None = None) -> Step | None:
+        return next((s for s in self.steps_for(kind) if s.stage == stage), None)
+
+    def targets(self, name: str, kind: str | None = None) -> list[tuple[str, str]]:
+        """(stage, parameter) pairs a bare name or an alias sets, for a source of ``kind``."""
         if name in self.aliases:
-            return [tuple(t.split(".", 1)) for t in self.aliases[name]]  # type: ignore[misc]
+            pairs = [tuple(t.split(".", 1)) for t in self.aliases[name]]
+            return [p for p in pairs if self.step(p[0], kind) is not None]  # type: ignore[misc]
         stages = catalog()
-        return [(s.stage, name) for s in self.stages if name in stages[s.stage].Params.model_fields]
+        return [(s.stage, name) for s in self.steps_for(kind) if name in stages[s.stage].Params.model_fields]
 
-    def parameter_names(self) -> list[str]:
+    def parameter_names(self, kind: str | None = None) -> list[str]:
         """The names a spec can override without naming a stage: aliases and unambiguous names."""
         stages = catalog()
-        names = {p for s in self.stages for p in stages[s.stage].Params.model_fields}
-        return sorted({n for n in names if len(self.targets(n)) == 1} | set(self.aliases))
+        names = {p for s in self.steps_for(kind) for p in stages[s.stage].Params.model_fields}
+        aliases = {a for a in self.aliases if self.targets(a, kind)}
+        return sorted({n for n in names if len(self.targets(n, kind)) == 1} | aliases)
 
 
 @dataclass(frozen=True, eq=False)  # hashed by identity
@@ -99,10 +116,19 @@ def _check(recipe: Recipe, doc: YamlDoc) -> list[Problem]:
                 ("sources",) if recipe.sources else ("source",),
                 f"unknown source kind {kind!r} (known: {', '.join(KINDS)})",
             )
-    made: set[type] = set()
+    # What the steps before each one make, for each source kind the recipe accepts.
+    kinds = [k for k in (recipe.accepts or tuple(KINDS)) if k in KINDS]
+    made: dict[str, set[type]] = {k: set() for k in kinds}
     seen: set[str] = set()
     for i, step in enumerate(recipe.stages):
         loc: Loc = ("stages", i)
+        for kind in step.accepts:
+            if kind not in kinds:
+                known = ", ".join(kinds) if recipe.accepts else ", ".join(KINDS)
+                add(
+                    ("stages", i, "sources") if step.sources else ("stages", i, "source"),
+                    f"source kind {kind!r} is not one this recipe accepts ({known})",
+                )
         info = stages.get(step.stage)
         if info is None:
             add((*loc, "stage"), f"unknown stage {step.stage!r} (known: {', '.join(sorted(stages))})")
@@ -110,15 +136,19 @@ def _check(recipe: Recipe, doc: YamlDoc) -> list[Problem]:
         if step.stage in seen:
             add(loc, f"stage {step.stage!r} appears twice")
         seen.add(step.stage)
+        mine = [k for k in kinds if step.runs_for(k)]
         for read in info.READS:
-            if not any(issubclass(m, read) for m in made):
+            missing = [k for k in mine if not any(issubclass(m, read) for m in made[k])]
+            if missing:
+                some = "" if missing == mine else " for a source with " + " or ".join(map(repr, missing))
                 add(
                     loc,
                     f"stage {step.stage!r} reads {read.name} ({read.__name__}), "
-                    "which no stage before it makes",
+                    f"which no stage before it makes{some}",
                 )
         if info.MAKES is not None:
-            made.add(info.MAKES)
+            for k in mine:
+                made[k].add(info.MAKES)
         try:
             info.Params.model_validate(step.params)
         except ValidationError as exc:
@@ -188,8 +218,11 @@ def load_recipes(project_dir: Path | None = None) -> RecipeSet:
     return RecipeSet(recipes, files)
 
 
-def resolve_output(recipe: Recipe, output: OutputBase, index: int, doc_line) -> tuple[Output, list[Problem]]:
-    """The parameters of every stage of ``recipe`` for one output of a spec, and the problems.
+def resolve_output(
+    recipe: Recipe, output: OutputBase, index: int, doc_line, kind: str | None = None
+) -> tuple[Output, list[Problem]]:
+    """The parameters of every stage of ``recipe`` that runs for a source of ``kind`` (None:
+    every stage) for one output of a spec, and the problems.
 
     ``doc_line(loc)`` gives the spec line of a location.
     """
@@ -202,10 +235,10 @@ def resolve_output(recipe: Recipe, output: OutputBase, index: int, doc_line) -> 
         if "." in key:
             stage, _, param = key.partition(".")
             targets = [(stage, param)]
-            if recipe.step(stage) is None or param not in stages[stage].Params.model_fields:
+            if recipe.step(stage, kind) is None or param not in stages[stage].Params.model_fields:
                 targets = []
         else:
-            targets = recipe.targets(key)
+            targets = recipe.targets(key, kind)
         if len(targets) > 1 and key not in recipe.aliases:
             choices = " or ".join(f"{s}.{p}" for s, p in targets)
             problems.append(
@@ -218,14 +251,14 @@ def resolve_output(recipe: Recipe, output: OutputBase, index: int, doc_line) -> 
             )
             continue
         if not targets:
-            allowed = ["kind", "name", *recipe.parameter_names()]
+            allowed = ["kind", "name", *recipe.parameter_names(kind)]
             problems.append((doc_line(where), format_loc(where), unknown_key(key, sorted(allowed))))
             continue
         for target in targets:
             given[target] = (key, value)
     params: dict[str, Any] = {}
     overridden: dict[str, str] = {}
-    for step in recipe.stages:
+    for step in recipe.steps_for(kind):
         mine = {p: kv for (s, p), kv in given.items() if s == step.stage}
         values = {**step.params, **{p: v for p, (_, v) in mine.items()}}
         try:

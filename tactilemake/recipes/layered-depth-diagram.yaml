@@ -3,7 +3,8 @@
 # bend areas bend a sheet over support pieces.
 name: layered-depth-diagram
 description: Laser-cut layers glued into a tactile depth diagram
-source: edges
+# From an edge drawing (areas) or from a painting alone (clusters, segment: Furferi et al. 2014).
+sources: [edges, image]
 # One name a spec can override that sets the parameter of several stages.
 aliases:
   cut_stroke_mm: [sheets.cut_stroke_mm, layer-svgs.cut_stroke_mm]
@@ -11,8 +12,24 @@ aliases:
   layer_mm: [layers.layer_mm, manifest.layer_mm]
 stages:
   - stage: areas
+    source: edges
     params:
       merge_below_mm2: 2.0     # unnamed specks smaller than this join their neighbour
+  - stage: clusters
+    source: image
+    params:
+      beta_fraction: 0.02      # disk radius of the opening and closing / shorter side (eq. 1)
+      marker_gradient: 20      # watershed markers: where the Prewitt gradient is at most this
+      merge_below_beta2: 0.0625  # clusters under (beta / 4)² pixels join their nearest neighbour
+  - stage: segment
+    source: image
+    params:
+      merge_below_mm2: 2.0     # unnamed specks smaller than this join their neighbour
+  - stage: segment-preview
+    source: image
+    format: png
+    params:
+      overlay_px: 1600         # long side of segments.png
   - stage: heights
   - stage: relief
   - stage: layers

@@ -190,6 +190,9 @@ def identity_values(spec: Any) -> dict[str, Any]:
 
 def spec_field(problem: InputProblem, drawing_field: str = "source") -> str:
     """The spec field an input problem comes from; ``drawing_field`` is the source's drawing."""
+    field = getattr(problem, "field", None)  # a task's own problem that names its field
+    if isinstance(field, str):
+        return field
     if isinstance(problem, AreaProblem):
         return f"areas.{problem.area}" + (f".{problem.part}" if problem.part else "")
     if isinstance(problem, RelationProblem):
