@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from pydantic import Field
+from pydantic import AfterValidator
 
 from tactilemake.speclang.model import Frozen, Number, PositiveMM, at_least, at_most
 
@@ -22,14 +22,23 @@ FILES = {"image": (".png", ".jpg", ".jpeg", ".tif", ".tiff"), "contours_svg": ("
 Point = tuple[Number, Number]
 
 
+def _at_least_two(what: str):
+    def check(points: tuple[Point, ...]) -> tuple[Point, ...]:
+        if len(points) < 2:
+            raise ValueError(f"{what} needs at least 2 points, got {len(points)}")
+        return points
+
+    return AfterValidator(check)
+
+
 class Model(Frozen):
     """``source: {image: painting.jpg, merge: [...], contours: [...], contours_svg: more.svg}``."""
 
     image: str
     #: Groups of seed points: the clusters under the seeds of one group become one area.
-    merge: tuple[Annotated[tuple[Point, ...], Field(min_length=2)], ...] = ()
+    merge: tuple[Annotated[tuple[Point, ...], _at_least_two("a merge group")], ...] = ()
     #: Extra borders, each a polyline of at least two points.
-    contours: tuple[Annotated[tuple[Point, ...], Field(min_length=2)], ...] = ()
+    contours: tuple[Annotated[tuple[Point, ...], _at_least_two("a contour")], ...] = ()
     #: More extra borders: every shape of this SVG, in the painting's pixels as user units.
     contours_svg: str | None = None
 
