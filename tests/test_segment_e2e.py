@@ -112,10 +112,12 @@ def test_segmentation_build(cli, proj):
         assert np.array_equal(np.asarray(im) == 0, cut)
     with Image.open(out / "segments.png") as im:
         assert im.size == (1600, 1200) and im.mode == "RGB"
-    note = "note: specs/p.yaml: 1 area of the segmentation has no name"
-    assert any(
-        w.startswith(note) and w.endswith("\n  unnamed_4: [80, 10]") for w in result.err.splitlines()
-    ) or (note in result.err and "  unnamed_4: [" in result.err)
+    assert result.err.splitlines()[2:4] == [
+        "note: specs/p.yaml: 1 area of the segmentation has no name (a layered depth diagram puts it on "
+        "layer 0); to refer to one, name it under 'areas' with its seed (x, y in the painting's pixels; "
+        "segments.png prints the numbers), or join areas with source.merge:",
+        "  unnamed_4: [90, 19]",  # the bar's innermost pixel: rows 10..29, cols 80..109
+    ]
 
 
 def test_the_painting_areas_are_the_areas_of_its_contour_drawing(cli, proj):
@@ -208,7 +210,8 @@ BAD = [
     (
         "merge-seed-outside",
         ("  image: painting.png\n", "  image: painting.png\n  merge:\n    - [[10, 10], [10, 95]]\n"),
-        "specs/p.yaml:6: source.merge[0][1]: seed lies outside the painting (120 x 90 pixels); move it inside",
+        "specs/p.yaml:6: source.merge[0][1]: seed lies outside the painting (120 x 90 pixels); move it "
+        "inside",
     ),
     (
         "contour-outside",
