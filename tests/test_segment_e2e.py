@@ -271,3 +271,38 @@ def test_a_layered_depth_diagram_from_a_painting(cli, proj):
     assert "p:areas" not in names
     manifest = json.loads((proj.root / "out" / "p" / "layered-depth-diagram" / "manifest.json").read_text())
     assert manifest["heights"] == {"left": 0, "right": 1, "disk": 2}
+
+
+def test_recipe_steps_for_one_source_kind(cli, proj):
+    recipes = proj.root / "recipes"
+    recipes.mkdir()
+    (recipes / "mine.yaml").write_text(
+        "name: mine\ndescription: x\nsources: [edges, image]\nstages:\n"
+        "  - {stage: clusters, source: image}\n"
+        "  - {stage: segment}\n"
+        "  - {stage: segment-preview, source: mesh}\n"
+    )
+    result = cli("-C", str(proj.root), "build")
+    assert result.code == 1
+    assert result.err.splitlines() == [
+        "recipes/mine.yaml:6: stages[1]: stage 'segment' reads clusters (Clusters), which no stage "
+        "before it makes for a source with 'edges'",
+        "recipes/mine.yaml:7: stages[2].source: source kind 'mesh' is not one this recipe accepts "
+        "(edges, image)",
+    ]
+
+
+def test_an_edge_drawing_spec_cannot_set_a_painting_stage_parameter(cli, proj):
+    from conftest import SPEC as EDGES_SPEC
+    from conftest import tiny_edges, write_edges
+
+    write_edges(proj.root / "specs" / "edges.png", tiny_edges())
+    proj.spec.unlink()
+    (proj.root / "specs" / "t.yaml").write_text(
+        EDGES_SPEC.replace(
+            "  - kind: layered-depth-diagram", "  - kind: layered-depth-diagram\n    beta_fraction: 0.03"
+        )
+    )
+    result = cli("-C", str(proj.root), "build")
+    assert result.code == 1
+    assert result.err.startswith("specs/t.yaml:14: outputs[0].beta_fraction: unknown key 'beta_fraction'")
