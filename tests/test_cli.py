@@ -104,7 +104,8 @@ LOAD_ERRORS = [
         "unknown-output-kind",
         "kind: layered-depth-diagram",
         "kind: relief",
-        "specs/t.yaml:13: outputs[0]: unknown output kind 'relief' (known: layered-depth-diagram, segmentation)",
+        "specs/t.yaml:13: outputs[0]: unknown output kind 'relief' "
+        "(known: layered-depth-diagram, segmentation)",
     ),
     (
         "no-pixel-size",
