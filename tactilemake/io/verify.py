@@ -38,3 +38,49 @@ def check_file(name: str, data: bytes) -> None:
         head, tail = data[:64].split(), data[-64:].split()
         if head[:2] != [b"0", b"SECTION"] or tail[-2:] != [b"0", b"EOF"]:
             raise ValueError(f"{name} is not a complete DXF file")
+    elif suffix == "stl":
+        _check_stl(name, data)
+    elif suffix == "3mf":
+        _check_3mf(name, data)
+
+
+def _check_stl(name: str, data: bytes) -> None:
+    """A binary STL: its triangle count matches its length, and every number is finite."""
+    import numpy as np
+
+    if len(data) < 84:
+        raise ValueError(f"{name} is too short for a binary STL")
+    count = int.from_bytes(data[80:84], "little")
+    if count == 0 or len(data) != 84 + 50 * count:
+        raise ValueError(f"{name}: {count} triangles announced, {len(data) - 84} bytes of them")
+    records = np.frombuffer(data, dtype=[("f", "<f4", 12), ("attr", "<u2")], offset=84)
+    if not np.isfinite(records["f"]).all():
+        raise ValueError(f"{name} holds a non-finite coordinate")
+
+
+def _check_3mf(name: str, data: bytes) -> None:
+    """A 3MF package: a sound zip whose model part is well-formed XML with a <model> root."""
+    import xml.parsers.expat
+    import zipfile
+    import zlib
+
+    try:
+        with zipfile.ZipFile(io.BytesIO(data)) as package:
+            parts = {entry: package.read(entry) for entry in package.namelist()}  # checks CRCs
+        model = parts["3D/3dmodel.model"]
+    except (zipfile.BadZipFile, KeyError, zlib.error) as exc:
+        raise ValueError(f"{name} is not a 3MF package ({exc})") from None
+    roots: list[str] = []
+    parser = xml.parsers.expat.ParserCreate(namespace_separator=" ")
+
+    def root(tag: str, attrs: object) -> None:
+        roots.append(tag)
+        parser.StartElementHandler = None  # the rest is only checked for well-formedness
+
+    parser.StartElementHandler = root
+    try:
+        parser.Parse(model, True)
+    except xml.parsers.expat.ExpatError as exc:
+        raise ValueError(f"{name}: its model is not well-formed XML ({exc})") from None
+    if roots != ["http://schemas.microsoft.com/3dmanufacturing/core/2015/02 model"]:
+        raise ValueError(f"{name}: its model part has no 3MF <model> root")

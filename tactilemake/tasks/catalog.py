@@ -26,6 +26,8 @@ MODULES = (
     "tactilemake.tasks.layer_svgs",
     "tactilemake.tasks.guide",
     "tactilemake.tasks.preview",
+    "tactilemake.tasks.mesh",
+    "tactilemake.tasks.shade",
     "tactilemake.tasks.manifest",
 )
 ENTRY_POINTS = "tactilemake.stages"
