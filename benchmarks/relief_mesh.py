@@ -78,7 +78,7 @@ def main() -> None:
         f"adaptive:  {len(f)} triangles ({len(f) / top:.2%} of the grid's top), "
         f"{len(adaptive_stl) / 1e6:.1f} MB STL, {adaptive_s:.2f} s CPU"
     )
-    print(f"vertical error: reported {reported:.4f} mm, measured at all {rows * cols} samples {measured:.4f} mm")
+    print(f"vertical error: reported {reported:.4f} mm, at all {rows * cols} samples {measured:.4f} mm")
     print(f"end to end: {grid_s / adaptive_s:.1f}x faster than the full grid")
 
 
