@@ -27,6 +27,9 @@ MODULES = (
     "tactilemake.tasks.guide",
     "tactilemake.tasks.preview",
     "tactilemake.tasks.manifest",
+    "tactilemake.tasks.parts",
+    "tactilemake.tasks.view",
+    "tactilemake.tasks.bas_relief",
 )
 ENTRY_POINTS = "tactilemake.stages"
 

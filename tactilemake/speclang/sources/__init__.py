@@ -15,9 +15,9 @@ from __future__ import annotations
 
 from types import ModuleType
 
-from tactilemake.speclang.sources import edges
+from tactilemake.speclang.sources import cad, edges, mesh
 
-KINDS: dict[str, ModuleType] = {m.KEY: m for m in (edges,)}
+KINDS: dict[str, ModuleType] = {m.KEY: m for m in (edges, mesh, cad)}
 
 
 def kind_of(source: object) -> ModuleType:

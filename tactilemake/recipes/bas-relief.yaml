@@ -1,0 +1,29 @@
+# Bas-relief of a 3D object (a mesh file or a CAD scene): an orthographic view (the side with the
+# longest silhouette unless the spec says), its depth compressed in the gradient domain into a
+# low relief over a base (Weyrich et al. 2007, Kerber et al. 2009). See docs/objects.md.
+name: bas-relief
+description: Low relief of a 3D object, depth compressed, over a base
+sources: [mesh, cad]
+stages:
+  - stage: parts
+    params:
+      tolerance_mm: 0.05         # CAD tessellation: triangles within this of the true surface
+      angular_tolerance_deg: 5   # ... and at most this angle apart on curved faces
+  - stage: view
+    params:
+      view: auto                 # auto (longest silhouette), front, back, left, right, top, bottom or [x, y, z]
+      elevation_deg: 0           # ring of the automatic view: 0 level, 30 looking down
+      azimuth_step_deg: 15
+      pixel_mm: 0.2              # grid of the relief
+      margin_mm: 10              # flat border around the object
+  - stage: bas-relief
+    params:
+      relief_mm: 6               # highest point above the background
+      base_mm: 3                 # flat base under it
+      wall_mm: 0.8               # highest step at the outline (no cliffs)
+      outline_slope: 1.0         # steepest rise inside the outline beyond wall_mm
+      method: gradient           # or linear (plain scale, for comparison)
+      compression: 5             # attenuation of steep slopes
+      max_slope: 5               # steeper slopes are occluding contours
+      detail_gain: 2             # boost of fine detail
+      detail_mm: 3               # what counts as fine detail
