@@ -104,7 +104,8 @@ LOAD_ERRORS = [
         "unknown-output-kind",
         "kind: layered-depth-diagram",
         "kind: relief",
-        "specs/t.yaml:13: outputs[0]: unknown output kind 'relief' (known: bas-relief, layered-depth-diagram)",
+        "specs/t.yaml:13: outputs[0]: unknown output kind 'relief' "
+        "(known: bas-relief, layered-depth-diagram)",
     ),
     (
         "no-pixel-size",

@@ -1,6 +1,7 @@
 # Bas-relief of a 3D object (a mesh file or a CAD scene): an orthographic view (the side with the
 # longest silhouette unless the spec says), its depth compressed in the gradient domain into a
-# low relief over a base (Weyrich et al. 2007, Kerber et al. 2009). See docs/objects.md.
+# low relief over a base (Weyrich et al. 2007, Kerber et al. 2009), then a watertight solid
+# (STL + 3MF) and a shaded picture. See docs/objects.md.
 name: bas-relief
 description: Low relief of a 3D object, depth compressed, over a base
 sources: [mesh, cad]
@@ -27,3 +28,11 @@ stages:
       max_slope: 5               # steeper slopes are occluding contours
       detail_gain: 2             # boost of fine detail
       detail_mm: 3               # what counts as fine detail
+  - stage: mesh
+    format: stl+3mf
+    params:
+      max_error_mm: 0.05         # no sample farther than this from the solid's top
+  - stage: shade
+    format: png
+    params:
+      preview_px: 2000           # long side of the shaded picture

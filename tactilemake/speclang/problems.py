@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import types
 import typing
 from typing import Any
 
@@ -84,8 +85,51 @@ def _model_at(
         field = model.model_fields.get(str(loc[0]))
         if field is not None and len(loc) == 3:
             return _mapping_model(field.annotation)
+        if loc[0] == "source":  # deeper into a source kind's own models (a CAD part's fields)
+            kind = next(m for k, m in sources.items() if k in data["source"])
+            return _walk(kind, loc[1:-1])
     except (KeyError, IndexError, TypeError, StopIteration):
         return None
+    return None
+
+
+def _walk(model: Any, loc: Loc) -> type[BaseModel] | None:
+    """The model reached from ``model`` along ``loc`` through fields, dict values and items."""
+    here: Any = model
+    for key in loc:
+        if isinstance(here, type) and issubclass(here, BaseModel):
+            field = here.model_fields.get(str(key))
+            if field is None:
+                return None
+            here = field.annotation
+        else:
+            here = _inner(here)
+            if here is None:
+                return None
+        here = _unwrap(here)
+    return here if isinstance(here, type) and issubclass(here, BaseModel) else None
+
+
+def _unwrap(annotation: Any) -> Any:
+    """``M`` from ``M | None`` or ``Annotated[M, ...]``; anything else as it is."""
+    while True:
+        if typing.get_origin(annotation) is typing.Annotated:
+            annotation = typing.get_args(annotation)[0]
+            continue
+        args = [a for a in typing.get_args(annotation) if a is not type(None)]
+        if typing.get_origin(annotation) in (typing.Union, types.UnionType) and len(args) == 1:
+            annotation = args[0]
+            continue
+        return annotation
+
+
+def _inner(annotation: Any) -> Any:
+    """The value type of a ``dict[str, V]`` or the item type of a ``list[V]``, else None."""
+    origin, args = typing.get_origin(annotation), typing.get_args(annotation)
+    if origin is dict and len(args) == 2:
+        return args[1]
+    if origin in (list, tuple) and args and (origin is list or args[-1] is Ellipsis):
+        return args[0]
     return None
 
 

@@ -37,9 +37,6 @@ def _simple_polygon(points: list[tuple[float, float]]) -> list[tuple[float, floa
     for i in range(n):
         if pts[i] == pts[(i + 1) % n]:
             raise ValueError(f"corners {i} and {(i + 1) % n} are the same point {list(pts[i])}")
-    area = sum(pts[i][0] * pts[(i + 1) % n][1] - pts[(i + 1) % n][0] * pts[i][1] for i in range(n)) / 2
-    if abs(area) < 1e-6:
-        raise ValueError("the polygon has no area (its corners lie on a line)")
 
     def cross(o: tuple[float, float], a: tuple[float, float], b: tuple[float, float]) -> float:
         return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
@@ -55,6 +52,10 @@ def _simple_polygon(points: list[tuple[float, float]]) -> list[tuple[float, floa
                 raise ValueError(
                     f"edge {i}-{(i + 1) % n} crosses edge {j}-{(j + 1) % n}; an outline must not cross itself"
                 )
+    area = sum(pts[i][0] * pts[(i + 1) % n][1] - pts[(i + 1) % n][0] * pts[i][1] for i in range(n)) / 2
+    if abs(area) < 1e-6:
+        raise ValueError("the polygon has no area (its corners lie on a line)")
+
     return pts
 
 
