@@ -75,6 +75,7 @@ def test_cad_spec_errors(cli, tmp_path, old, new, message):
     assert (result.code, result.err) == (1, message + "\n")
 
 
+@pytest.mark.slow  # imports build123d
 def test_validate_builds_the_scene_and_reports_what_the_kernel_refuses(cli, tmp_path):
     write(tmp_path, CAD.replace("      at_mm: [0, 0, 435]", "      at_mm: [0, 0, 435]\n      fillet_mm: 40"))
     result = cli("-C", str(tmp_path), "validate")
