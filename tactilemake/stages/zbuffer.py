@@ -76,28 +76,18 @@ def rasterise(triangles: np.ndarray, shape: tuple[int, int]) -> tuple[np.ndarray
     dz1, dz2 = Z[:, 1] - Z[:, 0], Z[:, 2] - Z[:, 0]
     az, bz = a1 * dz1 + a2 * dz2, b1 * dz1 + b2 * dz2
     kz = Z[:, 0] + k1 * dz1 + k2 * dz2
-    c0, r0 = c0[idx], r0[idx]
-    w = (c1[idx] - c0 + 1).astype(np.int64)
-    n = w * (r1[idx] - r0 + 1).astype(np.int64)
-    ends = np.cumsum(n)
+    r0 = r0[idx].astype(np.int64)
+    nrows = r1[idx].astype(np.int64) - r0 + 1
     eps = 1e-9
-    start = 0
-    while start < len(idx):
-        stop = int(np.searchsorted(ends, (ends[start - 1] if start else 0) + CHUNK, side="right"))
-        stop = max(stop, start + 1)
-        sel = np.arange(start, stop)
-        counts = n[sel]
-        t = np.repeat(sel, counts)
-        first = np.repeat(np.cumsum(counts) - counts, counts)
-        k = np.arange(int(counts.sum()), dtype=np.int64) - first
-        col = c0[t] + k % w[t]
-        row = r0[t] + k // w[t]
+
+    def draw(t: np.ndarray, col: np.ndarray, row: np.ndarray) -> None:
+        """Put the candidates (triangle t at col, row) into the buffer, nearest winning."""
         l1 = a1[t] * col + b1[t] * row + k1[t]
         l2 = a2[t] * col + b2[t] * row + k2[t]
         inside = (l1 >= -eps) & (l2 >= -eps) & (l1 + l2 <= 1 + eps)
         t, col, row = t[inside], col[inside], row[inside]
         zz = az[t] * col + bz[t] * row + kz[t]
-        pix = row.astype(np.int64) * cols + col.astype(np.int64)
+        pix = row * cols + col
         best = np.full(rows * cols, -np.inf)
         np.maximum.at(best, pix, zz)
         won = zz == best[pix]
@@ -108,8 +98,52 @@ def rasterise(triangles: np.ndarray, shape: tuple[int, int]) -> tuple[np.ndarray
         height[nearer] = best[nearer]
         face[nearer] = winner[nearer]
         face[tie] = np.maximum(face[tie], winner[tie])
-        start = stop
+
+    # Scan lines: each triangle's rows, and on each row the span of columns between its edges,
+    # so the work follows the area covered, not the bounding box (long thin triangles).
+    for tris in _chunks(nrows):
+        t = np.repeat(tris, nrows[tris])
+        row = r0[t] + _ramp(nrows[tris])
+        xl = np.full(len(t), np.inf)
+        xr = np.full(len(t), -np.inf)
+        for i, j in ((0, 1), (1, 2), (2, 0)):
+            xa, ya, xb, yb = X[t, i], Y[t, i], X[t, j], Y[t, j]
+            lo, hi = np.minimum(ya, yb), np.maximum(ya, yb)
+            dy = yb - ya
+            hit = (row >= lo - 1e-7) & (row <= hi + 1e-7) & (np.abs(dy) > 1e-12)
+            at = xa + (np.clip(row, lo, hi) - ya) * (xb - xa) / np.where(hit, dy, 1.0)
+            xl = np.where(hit, np.minimum(xl, at), xl)
+            xr = np.where(hit, np.maximum(xr, at), xr)
+        seen = np.isfinite(xl) & np.isfinite(xr)  # a row through a corner only may meet no edge
+        first = np.where(seen, np.maximum(np.ceil(xl - 1e-7), 0), 0).astype(np.int64)
+        last = np.where(seen, np.minimum(np.floor(xr + 1e-7), cols - 1), -1).astype(np.int64)
+        span = np.maximum(last - first + 1, 0)
+        for pairs in _chunks(span):
+            draw(
+                np.repeat(t[pairs], span[pairs]),
+                np.repeat(first[pairs], span[pairs]) + _ramp(span[pairs]),
+                np.repeat(row[pairs], span[pairs]),
+            )
     return height.reshape(shape), face.reshape(shape)
+
+
+def _ramp(counts: np.ndarray) -> np.ndarray:
+    """0, 1, ..., counts[0] - 1, 0, 1, ..., counts[1] - 1, ... (int64)."""
+    total = int(counts.sum())
+    starts = np.repeat(np.cumsum(counts) - counts, counts)
+    return np.arange(total, dtype=np.int64) - starts
+
+
+def _chunks(counts: np.ndarray) -> list[np.ndarray]:
+    """Consecutive index ranges whose counts sum to about CHUNK each (one item at least)."""
+    ends = np.cumsum(counts)
+    out, start = [], 0
+    while start < len(counts):
+        base = int(ends[start - 1]) if start else 0
+        stop = max(int(np.searchsorted(ends, base + CHUNK, side="right")), start + 1)
+        out.append(np.arange(start, stop))
+        start = stop
+    return out
 
 
 def camera(direction: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -144,6 +178,7 @@ def render(
     *,
     pixel_mm: float,
     margin_mm: float,
+    cull: np.ndarray | None = None,
     max_samples: int = 60_000_000,
 ) -> View:
     """The view of a mesh along ``direction``, framed with ``margin_mm`` on every side.
@@ -155,6 +190,8 @@ def render(
     direction : (3,) where the camera looks
     pixel_mm : sample spacing
     margin_mm : flat border around the object's outline
+    cull : (m,) bool, faces that may be skipped when they face away from the camera (those of
+        closed, outward-wound parts: a front face always hides them); None culls nothing
     max_samples : refuse grids larger than this (a ScaleProblem)
     """
     right, up, fwd = camera(direction)
@@ -172,8 +209,14 @@ def render(
     col = (u - x0) / pixel_mm
     row = (rows - 1) - (v - y0) / pixel_mm
     f = np.asarray(faces, dtype=np.int64)
-    tri = np.stack([col[f], row[f], (h - h.min())[f]], axis=2)
+    keep = np.arange(len(f))
+    if cull is not None and len(f):
+        t = p[f]
+        normal = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
+        keep = np.flatnonzero(~(np.asarray(cull, dtype=bool) & (normal @ fwd > 0)))
+    tri = np.stack([col[f[keep]], row[f[keep]], (h - h.min())[f[keep]]], axis=2)
     height, face = rasterise(tri, (rows, cols))
+    face = np.where(face >= 0, keep[np.maximum(face, 0)], -1)
     return View(height, face, (x0, y0), (right, up, fwd))
 
 
@@ -208,6 +251,7 @@ def best_view(
     *,
     elevation_deg: float,
     step_deg: float,
+    cull: np.ndarray | None = None,
     samples: int = 256,
 ) -> tuple[float, list[tuple[float, float]]]:
     """The azimuth of the ring view with the longest silhouette, and (azimuth, length mm) of
@@ -219,7 +263,7 @@ def best_view(
     tried = []
     for k in range(int(np.ceil(360.0 / step_deg - 1e-9))):
         az = k * step_deg
-        view = render(p, faces, ring_direction(az, elevation_deg), pixel_mm=px, margin_mm=2 * px)
+        view = render(p, faces, ring_direction(az, elevation_deg), pixel_mm=px, margin_mm=2 * px, cull=cull)
         tried.append((az, silhouette_length(view.height_mm, px, jump_mm=4 * px)))
     best = max(tried, key=lambda t: (round(t[1], 6), -t[0]))
     return best[0], tried

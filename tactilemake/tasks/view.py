@@ -47,9 +47,11 @@ def run(ctx: TaskContext, params: Params, obj: PartedObject) -> DepthView:
     from tactilemake.stages.zbuffer import NAMED_VIEWS, best_view, render, ring_direction
 
     vertices, faces, part_of_face = obj.merged()
+    # A closed part's faces turned away from the camera are always hidden by its front ones.
+    cull = np.asarray(obj.closed, dtype=bool)[part_of_face] if len(obj.names) else None
     if params.view == "auto":
         azimuth, tried = best_view(
-            vertices, faces, elevation_deg=params.elevation_deg, step_deg=params.azimuth_step_deg
+            vertices, faces, elevation_deg=params.elevation_deg, step_deg=params.azimuth_step_deg, cull=cull
         )
         direction = ring_direction(azimuth, params.elevation_deg)
         length = dict(tried)[azimuth]
@@ -63,7 +65,7 @@ def run(ctx: TaskContext, params: Params, obj: PartedObject) -> DepthView:
     else:
         direction = np.asarray(params.view, dtype=np.float64)
     direction = np.round(direction / np.linalg.norm(direction), 12) + 0.0  # no -0.0 in the JSON
-    view = render(vertices, faces, direction, pixel_mm=params.pixel_mm, margin_mm=params.margin_mm)
+    view = render(vertices, faces, direction, pixel_mm=params.pixel_mm, margin_mm=params.margin_mm, cull=cull)
     covered = view.face >= 0
     part = np.where(covered, part_of_face[np.maximum(view.face, 0)], -1).astype(np.int16)
     height = np.where(covered, view.height_mm, 0.0).astype(np.float32)

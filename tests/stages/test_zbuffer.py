@@ -60,6 +60,35 @@ def test_edge_on_and_outside_triangles_cover_nothing():
     assert np.isneginf(height).all() and (face == -1).all()
 
 
+def brute_force(tri, shape):
+    """Every sample against every triangle: the largest plane height where the sample lies inside."""
+    rows, cols = shape
+    rr, cc = np.mgrid[0:rows, 0:cols].astype(float)
+    best = np.full(shape, -np.inf)
+    for (x0, y0, z0), (x1, y1, z1), (x2, y2, z2) in tri:
+        det = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+        if abs(det) < 1e-12:
+            continue
+        l1 = ((cc - x0) * (y2 - y0) - (rr - y0) * (x2 - x0)) / det
+        l2 = ((x1 - x0) * (rr - y0) - (y1 - y0) * (cc - x0)) / det
+        inside = (l1 >= -1e-9) & (l2 >= -1e-9) & (l1 + l2 <= 1 + 1e-9)
+        z = z0 + l1 * (z1 - z0) + l2 * (z2 - z0)
+        best = np.where(inside, np.maximum(best, z), best)
+    return best
+
+
+def test_scan_lines_agree_with_testing_every_sample():
+    rng = np.random.default_rng(7)
+    tri = rng.uniform(-5, 45, size=(60, 3, 3))
+    # Long slivers across the whole grid, as a bottom fan or a far ground plane makes them.
+    sliver = np.array(
+        [[[0.2, 0.3, 1], [39.7, 20.1, 2], [39.9, 21.0, 3]], [[20, -3, 5], [20.4, 44, 5], [20.5, 44, 6]]]
+    )
+    tri = np.concatenate([tri, sliver])
+    height, _ = rasterise(tri, (40, 40))
+    np.testing.assert_allclose(height, brute_force(tri, (40, 40)), rtol=0, atol=1e-9)
+
+
 def test_chunks_give_the_same_picture(monkeypatch):
     from tactilemake.stages import zbuffer
 
@@ -135,6 +164,22 @@ def test_sphere_within_its_tessellation_error():
     assert sag < 0.08  # the test means something: the icosphere is within 0.08 mm
     outside = r2 > radius**2 + 1e-9
     assert np.isneginf(view.height_mm[outside]).all()
+
+
+@pytest.mark.parametrize("direction", [(0, 1, 0), (0.3, -0.5, -0.8)])
+def test_culling_back_faces_of_closed_meshes_changes_no_height(direction):
+    import trimesh
+
+    mesh = trimesh.creation.annulus(r_min=10, r_max=25, height=15, sections=48)  # closed, not convex
+    v, f = np.asarray(mesh.vertices), np.asarray(mesh.faces)
+    d = np.array(direction, float)
+    plain = render(v, f, d, pixel_mm=0.5, margin_mm=1)
+    culled = render(v, f, d, pixel_mm=0.5, margin_mm=1, cull=np.ones(len(f), bool))
+    np.testing.assert_array_equal(plain.height_mm, culled.height_mm)
+    # Every face seen is one turned towards the camera.
+    seen = np.unique(culled.face[culled.face >= 0])
+    t = v[f[seen]]
+    assert (np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]) @ (d / np.linalg.norm(d)) <= 0).all()
 
 
 def test_oversized_view_is_refused_with_the_size():
