@@ -6,11 +6,11 @@ and for the whole build.
 Without ``--mesh`` the mesh is synthetic: a closed bumpy terrain block, 280 x 280 mm, whose
 top is a 140 x 140 grid (39,200 top triangles, 40,880 with walls and bottom), seen from above,
 so that with the 10 mm margin the relief is exactly 300 x 300 mm, 1501 x 1501 samples.
-``--mesh`` takes a real file instead (e.g. ``../shared/data/meshes/SheenChair/SheenChair.gltf``,
-39,936 triangles), scaled so that its longest side is ``--size-mm``, seen from the automatic view. Each stage's pure function
-is timed as its task calls it (``resource.getrusage``: user + system CPU of this process);
-``--build`` also runs ``tactilemake build`` on a project holding the mesh and reports the CPU of
-that child process (its build123d-free stages only: a mesh source needs no CAD kernel).
+``--mesh`` takes a real file instead (``../shared/data/meshes/SheenChair/SheenChair.gltf`` has
+39,936 triangles), scaled so that its longest side is ``--size-mm``, seen from the automatic
+view. Each stage's pure function is timed as its task calls it (``resource.getrusage``: user +
+system CPU of this process); ``--build`` also runs ``tactilemake build`` on a project holding
+the mesh and reports the CPU of that child process.
 """
 
 from __future__ import annotations
