@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tactilemake.core.errors import ScaleProblem
+from tactilemake.core.errors import DrawingProblem
 
 #: Candidate (triangle, sample) pairs handled at once: bounds the memory to some 400 MB.
 CHUNK = 1 << 22
@@ -192,7 +192,7 @@ def render(
     margin_mm : flat border around the object's outline
     cull : (m,) bool, faces that may be skipped when they face away from the camera (those of
         closed, outward-wound parts: a front face always hides them); None culls nothing
-    max_samples : refuse grids larger than this (a ScaleProblem)
+    max_samples : refuse grids larger than this (a DrawingProblem: the source's size is at fault)
     """
     right, up, fwd = camera(direction)
     p = np.asarray(vertices, dtype=np.float64)
@@ -201,7 +201,7 @@ def render(
     cols = int(np.ceil((float(u.max()) + margin_mm - x0) / pixel_mm)) + 1
     rows = int(np.ceil((float(v.max()) + margin_mm - y0) / pixel_mm)) + 1
     if rows * cols > max_samples:
-        raise ScaleProblem(
+        raise DrawingProblem(
             f"the view is {(cols - 1) * pixel_mm:.0f} x {(rows - 1) * pixel_mm:.0f} mm, "
             f"{cols} x {rows} samples at {pixel_mm:g} mm, more than {max_samples:,}; "
             "raise pixel_mm or make the object smaller"

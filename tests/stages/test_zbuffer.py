@@ -183,10 +183,10 @@ def test_culling_back_faces_of_closed_meshes_changes_no_height(direction):
 
 
 def test_oversized_view_is_refused_with_the_size():
-    from tactilemake.core.errors import ScaleProblem
+    from tactilemake.core.errors import DrawingProblem
 
     v, f = box_mesh((0, 0, 0), (1000, 10, 1000))
-    with pytest.raises(ScaleProblem) as err:
+    with pytest.raises(DrawingProblem) as err:
         render(v, f, np.array([0.0, 1.0, 0.0]), pixel_mm=0.1, margin_mm=0, max_samples=1_000_000)
     assert err.value.message == (
         "the view is 1000 x 1000 mm, 10001 x 10001 samples at 0.1 mm, more than 1,000,000; "
