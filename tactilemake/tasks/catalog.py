@@ -32,6 +32,9 @@ MODULES = (
     "tactilemake.tasks.mesh",
     "tactilemake.tasks.shade",
     "tactilemake.tasks.manifest",
+    "tactilemake.tasks.parts",
+    "tactilemake.tasks.view",
+    "tactilemake.tasks.bas_relief",
 )
 ENTRY_POINTS = "tactilemake.stages"
 
