@@ -27,6 +27,11 @@ MODULES = (
     "tactilemake.tasks.guide",
     "tactilemake.tasks.preview",
     "tactilemake.tasks.manifest",
+    "tactilemake.tasks.outline_relief",
+    "tactilemake.tasks.outline_paper",
+    "tactilemake.tasks.textures",
+    "tactilemake.tasks.pattern_relief",
+    "tactilemake.tasks.pattern_paper",
 )
 ENTRY_POINTS = "tactilemake.stages"
 

@@ -1,0 +1,36 @@
+# Texturised pattern (Furferi et al. 2014, section 3.2, eq. 2): raised outlines, and a texture in
+# every area, touching areas never alike; textures 0.6 mm high, outlines 30% higher (0.78 mm),
+# elements >= 0.5 mm wide and >= 2 mm apart, each texture >= 2 mm clear of the outlines.
+name: texturised-pattern
+description: Outlines and a different texture per area, as a relief and swell-paper pages with a key
+source: edges
+aliases:
+  line_mm: [pattern-relief.line_mm, pattern-paper.line_mm]
+  gap_mm: [pattern-relief.gap_mm, pattern-paper.gap_mm]
+  frame: [pattern-relief.frame, pattern-paper.frame]
+stages:
+  - stage: areas
+    params:
+      merge_below_mm2: 2.0
+  - stage: textures
+    params:
+      max_textures: 5          # distinct textures at most (more: a warning names the guideline)
+      min_contact_mm: 0.0      # areas sharing less border than this may share a texture
+  - stage: pattern-relief
+    params:
+      line_mm: 1.0
+      gap_mm: 2.0              # free distance between a texture and the outlines
+      outline_mm: 0.78         # outline height above the plate
+      texture_mm: 0.6          # texture height above the plate
+      base_mm: 2.0
+      smooth_mm: 0.15
+      frame: true
+  - stage: pattern-paper
+    format: svg+pdf
+    params:
+      page: a4
+      margin_mm: 15.0
+      line_mm: 1.0
+      gap_mm: 2.0
+      min_width_mm: 0.5        # texture elements an edge cuts thinner than this are left out
+      frame: true
