@@ -32,6 +32,7 @@ MODULES = (
     "tactilemake.tasks.textures",
     "tactilemake.tasks.pattern_relief",
     "tactilemake.tasks.pattern_paper",
+    "tactilemake.tasks.planes",
 )
 ENTRY_POINTS = "tactilemake.stages"
 

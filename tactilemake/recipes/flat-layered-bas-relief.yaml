@@ -1,0 +1,23 @@
+# Flat layered bas-relief (Furferi et al. 2014, section 3.3): every area a flat plane: front
+# planes at one depth, horizontal planes (table tops, floors) ramping with the rows, side planes
+# ramping with the columns; told apart by the painting's grey-level gradients, or as the spec's
+# planes field says.
+name: flat-layered-bas-relief
+description: Bas-relief of flat planes at different depths, from the areas and the painting's grey levels
+source: edges
+stages:
+  - stage: areas
+    params:
+      merge_below_mm2: 2.0
+  - stage: planes
+    params:
+      relief_mm: 8.0           # depth of the ground from the horizon to the bottom edge
+      step_mm: 1.5             # a front plane stands this far out from the plane it stands on
+      base_mm: 3.0             # plate under the deepest point
+      horizon: 0.5             # horizon height, fraction of the picture's height from the top
+      vanishing: 0.5           # side planes recede towards this column (fraction of the width)
+      min_change: 0.08         # less grey change across an area than this: a front plane
+      min_fit: 0.6             # share of grey variance a ramp must explain (shading explains less)
+      dominance: 2.0           # one direction's change this many times the other's
+      border_mm: 1.0           # pixels this close to a border stay out of the fit
+      blur_mm: 0.5             # smoothing of brush marks before the fit
