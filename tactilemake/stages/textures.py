@@ -122,7 +122,7 @@ class Texture:
                     np.column_stack([cols * self.pitch_mm + shift, np.full(len(cols), j * row_step)])
                 )
             pts = np.vstack(centres)
-            return shapely.union_all(shapely.buffer(shapely.points(pts), half, quad_segs=8))
+            return shapely.multipolygons(shapely.buffer(shapely.points(pts), half, quad_segs=8))
         if self.kind in ("lines", "grid"):
             angles = (self.angle_deg,) if self.kind == "lines" else (0.0, 90.0)
             return shapely.union_all([_stripes(box, self.pitch_mm, a, half) for a in angles])
@@ -135,7 +135,7 @@ class Texture:
             for j in range(math.floor((y0 - pad) / self.pitch_mm), math.ceil((y1 + pad) / self.pitch_mm) + 1):
                 ys = j * self.pitch_mm + self.amplitude_mm * np.sin(k * xs)
                 lines.append(shapely.linestrings(np.column_stack([xs, ys])))
-            return shapely.union_all(shapely.buffer(lines, half, cap_style="flat", join_style="round"))
+            return shapely.multipolygons(shapely.buffer(lines, half, cap_style="flat", join_style="round"))
         raise ValueError(f"unknown texture kind {self.kind!r}")
 
 
@@ -182,7 +182,7 @@ def _stripes(box: tuple[float, float, float, float], pitch: float, angle_deg: fl
         # The point of line k nearest the box centre, and the line through it.
         p = np.array([cx, cy]) + (k * pitch - t0) * n
         segs.append(shapely.linestrings(np.array([p - reach * d, p + reach * d])))
-    return shapely.union_all(shapely.buffer(segs, half, cap_style="flat"))
+    return shapely.multipolygons(shapely.buffer(segs, half, cap_style="flat"))
 
 
 def _basket_cell(x: np.ndarray, y: np.ndarray, cell: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -241,7 +241,7 @@ def _basket_shapes(box: tuple[float, float, float, float], cell: float, width: f
                             oy + cell / 2 + half_len,
                         )
                     )
-    return shapely.union_all(bars)
+    return shapely.multipolygons(bars)  # bars never touch: no union needed
 
 
 #: The library. Element widths and spacings keep 0.3 mm and more above the guideline numbers.
@@ -274,10 +274,17 @@ def texture(name: str) -> Texture:
 def texture_in(tex: Texture, region: Any, *, min_width_mm: float = MIN_ELEMENT_MM) -> Any:
     """The raised elements of ``tex`` inside the shapely ``region``, without parts narrower than
     ``min_width_mm`` (an element the region's edge cuts to a sliver is dropped or trimmed)."""
+    import shapely
+
     if region.is_empty:
         return region
+    if tex.kind == "dots":  # whole dots only: a dot's centre at least its radius inside
+        elements = shapely.get_parts(tex.shapes(region.bounds))
+        centres = shapely.get_coordinates(shapely.centroid(elements))
+        keep = shapely.contains_xy(region.buffer(-tex.width_mm / 2), centres[:, 0], centres[:, 1])
+        return shapely.multipolygons(elements[keep])
     inside = tex.shapes(region.bounds).intersection(region)
     if tex.kind == "solid" or inside.is_empty:
         return inside
     # An opening: what a disc of the least width cannot reach goes.
-    return inside.buffer(-min_width_mm / 2, quad_segs=4).buffer(min_width_mm / 2, quad_segs=4)
+    return inside.buffer(-min_width_mm / 2, quad_segs=2).buffer(min_width_mm / 2, quad_segs=2)
