@@ -21,3 +21,11 @@ stages:
       dominance: 2.0           # one direction's change this many times the other's
       border_mm: 1.0           # pixels this close to a border stay out of the fit
       blur_mm: 0.5             # smoothing of brush marks before the fit
+  - stage: mesh
+    format: stl+3mf
+    params:
+      max_error_mm: 0.05       # no sample of the height map farther than this from the solid
+  - stage: shade
+    format: png
+    params:
+      preview_px: 2000         # long side of the shaded preview

@@ -24,3 +24,11 @@ stages:
       margin_mm: 15.0
       line_mm: 1.0             # on the page: the picture is scaled to fit, the lines are not
       frame: true
+  - stage: mesh
+    format: stl+3mf
+    params:
+      max_error_mm: 0.05       # no sample of the height map farther than this from the solid
+  - stage: shade
+    format: png
+    params:
+      preview_px: 2000         # long side of the shaded preview

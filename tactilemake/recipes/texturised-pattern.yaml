@@ -34,3 +34,11 @@ stages:
       gap_mm: 2.0
       min_width_mm: 0.5        # texture elements an edge cuts thinner than this are left out
       frame: true
+  - stage: mesh
+    format: stl+3mf
+    params:
+      max_error_mm: 0.05       # no sample of the height map farther than this from the solid
+  - stage: shade
+    format: png
+    params:
+      preview_px: 2000         # long side of the shaded preview
