@@ -48,11 +48,11 @@ def border_distance(labels: np.ndarray, pixel_mm: float, *, frame_mm: float | No
         dist = np.full(labels.shape, np.inf, dtype=np.float32)
     if frame_mm is not None:
         rows, cols = labels.shape
-        r = (np.arange(rows, dtype=np.float32) + 0.5) * pixel_mm
-        c = (np.arange(cols, dtype=np.float32) + 0.5) * pixel_mm
+        r = (np.arange(rows, dtype=np.float64) + 0.5) * pixel_mm
+        c = (np.arange(cols, dtype=np.float64) + 0.5) * pixel_mm
         edge_r = np.minimum(r, rows * pixel_mm - r)[:, None]
         edge_c = np.minimum(c, cols * pixel_mm - c)[None, :]
-        frame = np.abs(np.minimum(edge_r, edge_c) - np.float32(frame_mm))
+        frame = np.abs(np.minimum(edge_r, edge_c) - frame_mm)
         dist = np.minimum(dist, frame.astype(np.float32))
     return dist
 
