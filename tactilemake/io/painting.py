@@ -1,5 +1,5 @@
 """Read a painting (PNG, JPEG or TIFF) into RGB pixels, and the extra contours drawn over it
-in an SVG whose user units are the painting's pixels."""
+in an SVG whose user units are the painting's pixels; and its grey levels on an areas grid."""
 
 from __future__ import annotations
 
@@ -85,3 +85,27 @@ def read_contour_svg(path: Path, shown: str, *, limit: float) -> list[np.ndarray
             pts = part + np.array([x0, y0])
             out.append(closed(pts) if paint.fill is not None and paint.stroke is None else pts)
     return out
+
+
+def read_grey(path: Path, shape: tuple[int, int], *, shown: str = "") -> np.ndarray:
+    """(H, W) float32 grey levels 0..1 (ITU-R 601 luma) of the image, resampled to ``shape``.
+
+    The image is stretched to the grid, as the areas were drawn or found over the whole painting.
+    """
+    from PIL import Image
+
+    shown = shown or path.name
+    painting_size(path, shown)  # readable, and within our own pixel limit
+    limit, Image.MAX_IMAGE_PIXELS = Image.MAX_IMAGE_PIXELS, None
+    try:
+        with Image.open(path) as im:
+            im.draft("L", (shape[1], shape[0]))  # JPEG: decode at a reduced size when that is enough
+            grey = im.convert("L")
+    except (OSError, Image.DecompressionBombError, ValueError) as exc:
+        raise DrawingProblem(f"cannot read the painting {shown} ({exc})") from None
+    finally:
+        Image.MAX_IMAGE_PIXELS = limit
+    rows, cols = shape
+    if grey.size != (cols, rows):
+        grey = grey.resize((cols, rows), Image.Resampling.BILINEAR)
+    return (np.asarray(grey, dtype=np.float32) / np.float32(255.0)).astype(np.float32)

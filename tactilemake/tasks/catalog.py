@@ -35,6 +35,12 @@ MODULES = (
     "tactilemake.tasks.parts",
     "tactilemake.tasks.view",
     "tactilemake.tasks.bas_relief",
+    "tactilemake.tasks.outline_relief",
+    "tactilemake.tasks.outline_paper",
+    "tactilemake.tasks.textures",
+    "tactilemake.tasks.pattern_relief",
+    "tactilemake.tasks.pattern_paper",
+    "tactilemake.tasks.planes",
 )
 ENTRY_POINTS = "tactilemake.stages"
 
