@@ -17,8 +17,11 @@ from tactilemake import cli as cli_module
 from tactilemake.recipes import load_recipes
 from tactilemake.speclang.areas import Area
 
-TOP_KEYS = "areas, artist, depth, name, outputs, pixel_mm, source, title, width_mm, year"
+TOP_KEYS = (
+    "areas, artist, depth, name, outputs, painting, pixel_mm, planes, source, textures, title, width_mm, year"
+)
 LDD = load_recipes().recipes["layered-depth-diagram"]
+KINDS = ", ".join(sorted(load_recipes().recipes))
 OUTPUT_KEYS = ", ".join(sorted({"kind", "name", *LDD.parameter_names("edges")}))
 AREA_KEYS = ", ".join(sorted(Area.model_fields))
 HINT = "write 'a > b', 'a >2 b', 'a <1 b' or 'a = b'"
@@ -104,8 +107,7 @@ LOAD_ERRORS = [
         "unknown-output-kind",
         "kind: layered-depth-diagram",
         "kind: relief",
-        "specs/t.yaml:13: outputs[0]: unknown output kind 'relief' "
-        "(known: bas-relief, layered-depth-diagram)",
+        f"specs/t.yaml:13: outputs[0]: unknown output kind 'relief' (known: {KINDS})",
     ),
     (
         "no-pixel-size",
