@@ -4,11 +4,28 @@
 # planes field says.
 name: flat-layered-bas-relief
 description: Bas-relief of flat planes at different depths, from the areas and the painting's grey levels
-source: edges
+# From an edge drawing (areas) or from a painting alone (clusters, segment: section 3.1).
+sources: [edges, image]
 stages:
   - stage: areas
+    source: edges
     params:
-      merge_below_mm2: 2.0
+      merge_below_mm2: 2.0     # unnamed specks smaller than this join their neighbour
+  - stage: clusters
+    source: image
+    params:
+      beta_fraction: 0.02      # disk radius of the opening and closing / shorter side (eq. 1)
+      marker_gradient: 20      # watershed markers: where the Prewitt gradient is at most this
+      merge_below_beta2: 0.0625  # clusters under (beta / 4)² pixels join their nearest neighbour
+  - stage: segment
+    source: image
+    params:
+      merge_below_mm2: 2.0     # unnamed specks smaller than this join their neighbour
+  - stage: segment-preview
+    source: image
+    format: png
+    params:
+      overlay_px: 1600         # long side of segments.png
   - stage: planes
     params:
       relief_mm: 8.0           # depth of the ground from the horizon to the bottom edge

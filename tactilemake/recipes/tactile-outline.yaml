@@ -2,14 +2,31 @@
 # at least 0.5 mm wide and 0.6 mm high, as a printable relief and as a swell-paper page.
 name: tactile-outline
 description: Raised-line drawing of the area outlines, as a relief and a swell-paper page
-source: edges
+# From an edge drawing (areas) or from a painting alone (clusters, segment: section 3.1).
+sources: [edges, image]
 aliases:
   line_mm: [outline-relief.line_mm, outline-paper.line_mm]
   frame: [outline-relief.frame, outline-paper.frame]
 stages:
   - stage: areas
+    source: edges
     params:
       merge_below_mm2: 2.0     # unnamed specks smaller than this join their neighbour
+  - stage: clusters
+    source: image
+    params:
+      beta_fraction: 0.02      # disk radius of the opening and closing / shorter side (eq. 1)
+      marker_gradient: 20      # watershed markers: where the Prewitt gradient is at most this
+      merge_below_beta2: 0.0625  # clusters under (beta / 4)² pixels join their nearest neighbour
+  - stage: segment
+    source: image
+    params:
+      merge_below_mm2: 2.0     # unnamed specks smaller than this join their neighbour
+  - stage: segment-preview
+    source: image
+    format: png
+    params:
+      overlay_px: 1600         # long side of segments.png
   - stage: outline-relief
     params:
       line_mm: 1.0             # width of a raised line at half its height (guideline: >= 0.5)

@@ -3,15 +3,32 @@
 # elements >= 0.5 mm wide and >= 2 mm apart, each texture >= 2 mm clear of the outlines.
 name: texturised-pattern
 description: Outlines and a different texture per area, as a relief and swell-paper pages with a key
-source: edges
+# From an edge drawing (areas) or from a painting alone (clusters, segment: section 3.1).
+sources: [edges, image]
 aliases:
   line_mm: [pattern-relief.line_mm, pattern-paper.line_mm]
   gap_mm: [pattern-relief.gap_mm, pattern-paper.gap_mm]
   frame: [pattern-relief.frame, pattern-paper.frame]
 stages:
   - stage: areas
+    source: edges
     params:
-      merge_below_mm2: 2.0
+      merge_below_mm2: 2.0     # unnamed specks smaller than this join their neighbour
+  - stage: clusters
+    source: image
+    params:
+      beta_fraction: 0.02      # disk radius of the opening and closing / shorter side (eq. 1)
+      marker_gradient: 20      # watershed markers: where the Prewitt gradient is at most this
+      merge_below_beta2: 0.0625  # clusters under (beta / 4)² pixels join their nearest neighbour
+  - stage: segment
+    source: image
+    params:
+      merge_below_mm2: 2.0     # unnamed specks smaller than this join their neighbour
+  - stage: segment-preview
+    source: image
+    format: png
+    params:
+      overlay_px: 1600         # long side of segments.png
   - stage: textures
     params:
       max_textures: 5          # distinct textures at most (more: a warning names the guideline)
