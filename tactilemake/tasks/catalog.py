@@ -29,7 +29,18 @@ MODULES = (
     "tactilemake.tasks.layer_svgs",
     "tactilemake.tasks.guide",
     "tactilemake.tasks.preview",
+    "tactilemake.tasks.mesh",
+    "tactilemake.tasks.shade",
     "tactilemake.tasks.manifest",
+    "tactilemake.tasks.parts",
+    "tactilemake.tasks.view",
+    "tactilemake.tasks.bas_relief",
+    "tactilemake.tasks.outline_relief",
+    "tactilemake.tasks.outline_paper",
+    "tactilemake.tasks.textures",
+    "tactilemake.tasks.pattern_relief",
+    "tactilemake.tasks.pattern_paper",
+    "tactilemake.tasks.planes",
 )
 ENTRY_POINTS = "tactilemake.stages"
 
