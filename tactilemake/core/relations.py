@@ -4,6 +4,8 @@
     "dress >2 foot"   push-up: dress at least 2 layers above foot
     "eyes <1 face"    pull-up: eyes 1 layer below face (unless a push-up asks for more)
     "arm = body"      same height
+    "dress >0.5 foot" a fractional step: half a layer (textured reliefs; a layered depth
+                      diagram stacks whole sheets and refuses it, see tasks/layers.py)
 
 A chain such as ``"a = b = c"`` or ``"c > b > a"`` stands for its consecutive pairs.
 """
@@ -15,19 +17,26 @@ from dataclasses import dataclass
 from typing import Literal
 
 NAME = r"[A-Za-z_][A-Za-z0-9_]*"
-_TOKEN = re.compile(rf"\s*(?:(?P<name>{NAME})|(?P<op>[<>])(?P<d>\d+)?|(?P<eq>=))\s*")
+_TOKEN = re.compile(rf"\s*(?:(?P<name>{NAME})|(?P<op>[<>])(?P<d>\d+(?:\.\d+)?|\.\d+)?|(?P<eq>=))\s*")
 
 Kind = Literal["push", "pull", "same"]
 
 
 @dataclass(frozen=True)
 class Relation:
-    """``target`` relative to ``source``: push (>= source + d), pull (source - d) or same."""
+    """``target`` relative to ``source``: push (>= source + d), pull (source - d) or same.
+
+    ``d`` is an int when written as a whole number (``>2``, ``>2.0``), a float otherwise.
+    """
 
     kind: Kind
     target: str
     source: str
-    d: int
+    d: int | float
+
+    @property
+    def whole(self) -> bool:
+        return isinstance(self.d, int)
 
     def __str__(self) -> str:
         op = {"push": ">", "pull": "<", "same": "="}[self.kind]
@@ -86,10 +95,15 @@ def parse_relation(text: str) -> tuple[Relation, ...]:
         if op == "=":
             relations.append(Relation("same", target, source, 0))
             continue
-        depth = 1 if d is None else int(d)
-        if depth < 1:
-            raise ValueError(
-                f"depth difference in {text!r} must be at least 1 layer; use '=' for same height"
-            )
+        depth = 1 if d is None else _step(d)
+        if depth == 0:
+            least = "more than 0 layers" if "." in (d or "") else "at least 1 layer"
+            raise ValueError(f"depth difference in {text!r} must be {least}; use '=' for same height")
         relations.append(Relation("push" if op == ">" else "pull", target, source, depth))
     return tuple(relations)
+
+
+def _step(text: str) -> int | float:
+    """A written step: whole numbers (``2``, ``2.0``) as int, so whole-layer specs stay exact."""
+    value = float(text)
+    return int(value) if value.is_integer() else value

@@ -6,7 +6,8 @@ solved in topological order with
     h_i = max(floor_i, max_{push j->i}(h_j + d), min_{pull j->i}(h_j - d)),
 
 so a push-up that asks for more wins over a pull-up, and no height drops below
-its floor (0 unless the spec says otherwise).
+its floor (0 unless the spec says otherwise). Heights are whole layers (ints) unless a
+relation has a fractional step (``dress >0.5 foot``, for textured reliefs).
 """
 
 from __future__ import annotations
@@ -70,8 +71,8 @@ def solve_heights(
     relations: Iterable[Relation],
     *,
     floors: Mapping[str, int] | None = None,
-) -> dict[str, int]:
-    """Integer height (in layers) of every area.
+) -> dict[str, int | float]:
+    """Height (in layers) of every area: an int, or a float where a fractional step reaches.
 
     Parameters
     ----------
@@ -84,7 +85,7 @@ def solve_heights(
 
     Returns
     -------
-    dict of str to int
+    dict of str to int or float
         Height per area, in the order of ``names``.
 
     Raises
@@ -108,8 +109,8 @@ def solve_heights(
     nodes = list(members)
     floor = {r: max(floors.get(a, 0) for a in m) for r, m in members.items()}
 
-    push: dict[str, list[tuple[str, int]]] = {n: [] for n in nodes}
-    pull: dict[str, list[tuple[str, int]]] = {n: [] for n in nodes}
+    push: dict[str, list[tuple[str, int | float]]] = {n: [] for n in nodes}
+    pull: dict[str, list[tuple[str, int | float]]] = {n: [] for n in nodes}
     preds: dict[str, set[str]] = {n: set() for n in nodes}
     for rel in relations:
         if rel.kind == "same":
@@ -124,9 +125,9 @@ def solve_heights(
     except graphlib.CycleError:
         raise _cycles(nodes, preds, members) from None
 
-    height: dict[str, int] = {}
+    height: dict[str, int | float] = {}
     for n in order:
-        h = floor[n]
+        h: int | float = floor[n]
         if push[n]:
             h = max(h, max(height[s] + d for s, d in push[n]))
         if pull[n]:

@@ -4,7 +4,7 @@ their gluing order, and the check that the layers stacked again give back the re
 from __future__ import annotations
 
 import dataclasses
-from typing import Annotated
+from typing import Annotated, Any
 
 from tactilemake.core.artifacts import (
     AreaMap,
@@ -43,6 +43,25 @@ class Params(StageParams):
     def feature_mm(self) -> float:
         """The smallest feature width in force."""
         return max(1.5, self.layer_mm) if self.min_feature_mm is None else self.min_feature_mm
+
+
+def check(spec: Any) -> list[tuple[str, str, str]]:
+    """Layers are whole sheets: a fractional step (``dress >0.5 foot``) cannot be cut, so it is
+    refused rather than rounded, which would silently change the order the spec asks for."""
+    problems = []
+    for i, entry in enumerate(getattr(spec.model, "depth", ())):
+        for rel in entry.relations:
+            if not rel.whole:
+                problems.append(
+                    (
+                        f"depth[{i}]",
+                        f"depth[{i}]",
+                        f"relation '{entry.text}' steps {rel.d:g} layers; a layered depth diagram is cut "
+                        "from whole sheets, so write a whole number of layers (fractional steps are for "
+                        "textured reliefs: give them a spec of their own)",
+                    )
+                )
+    return problems
 
 
 def _ids(ids: list[str], most: int = 8) -> str:

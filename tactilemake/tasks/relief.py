@@ -63,7 +63,8 @@ def run(ctx: TaskContext, params: Params, areas: AreaMap, heights: Heights) -> R
     }
     surface = interpolate_bends(
         areas.labels,
-        areas.height_table(heights.heights),
+        # Not areas.height_table, which is int32: a fractional step (textured reliefs) stays exact.
+        np.array([0] + [heights.heights.get(n, 0) for n in names], dtype=np.float64),
         is_bend,
         group,
         settings=settings,
