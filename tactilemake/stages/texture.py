@@ -32,6 +32,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 
@@ -273,11 +274,9 @@ def _splat(levels: Levels, image: np.ndarray, f: int) -> tuple[np.ndarray, np.nd
     hc, wc = -(-rows // f), -(-cols // f)
     k = len(levels.values)
     size = k * hc * wc
-    kind = np.int32 if size < 2**31 else np.int64
-    cell = ((np.arange(rows, dtype=kind) // f) * kind(wc))[:, None] + (np.arange(cols, dtype=kind) // f)[
-        None, :
-    ]
-    key = (levels.index.astype(kind) * kind(hc * wc) + cell).ravel()
+    kind: Any = np.int32 if size < 2**31 else np.int64
+    cell = (np.arange(rows, dtype=kind) // f * wc)[:, None] + (np.arange(cols, dtype=kind) // f)[None, :]
+    key = (levels.index.astype(kind) * (hc * wc) + cell).ravel()
     t = levels.frac.ravel()
     lum = image.ravel()
     keep = (1 - t).astype(np.float64)

@@ -20,6 +20,8 @@ MODULES = (
     "tactilemake.tasks.areas",
     "tactilemake.tasks.heights",
     "tactilemake.tasks.relief",
+    "tactilemake.tasks.heightfield",
+    "tactilemake.tasks.texture",
     "tactilemake.tasks.layers",
     "tactilemake.tasks.nest",
     "tactilemake.tasks.sheets",

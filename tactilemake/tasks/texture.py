@@ -1,0 +1,117 @@
+"""Stage ``texture``: the relief height field + the painting -> the relief surface, the
+painting's brightness added as texture (Reichinger et al. 2011, 5.1)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any
+
+from pydantic import Field
+
+from tactilemake.core.heightfield import ReliefHeights
+from tactilemake.core.surface import ReliefSurface
+from tactilemake.speclang.model import NonNegativeMM, Number, PositiveMM, StageParams, at_most
+from tactilemake.tasks.base import TaskContext
+
+NAME = "texture"
+DOC = "relief height field + painting -> relief surface with the painting's texture (8 DoG bands)"
+READS = (ReliefHeights,)
+MAKES = ReliefSurface
+PAINTING_SUFFIXES = (".png", ".jpg", ".jpeg", ".tif", ".tiff")
+SPEC_FIELDS = {"painting": (str | None, None)}
+REQUIRES = ("painting",)
+#: The painting's aspect ratio may differ from the drawing's by this much (it is resampled).
+ASPECT_TOLERANCE = 0.01
+
+Gain = Annotated[Number, Field(ge=0, le=10)]
+
+
+class Params(StageParams):
+    #: Height of one band at its clip level with gain 1 (band k adds at most gains[k] times it).
+    texture_mm: Annotated[NonNegativeMM, at_most(20.0)] = 0.3
+    #: Gaussian sigma of the finest band; each of the 8 bands doubles it.
+    finest_mm: Annotated[PositiveMM, at_most(50.0)] = 0.25
+    #: Gain of each band, finest first: the finest and coarsest are damped.
+    gains: Annotated[tuple[Gain, ...], Field(min_length=8, max_length=8)] = (
+        0.25, 0.5, 1.0, 1.0, 1.0, 0.75, 0.5, 0.25,
+    )  # fmt: skip
+    #: Luminance contrast (0..1) at which each band is soft-clipped.
+    clip: Annotated[Number, Field(gt=0, le=1)] = 0.1
+    #: Range sigma of the height-guided blur, in layers (the paper: half a layer).
+    range_layers: Annotated[Number, Field(gt=0, le=10)] = 0.5
+
+
+def values(spec: Any) -> dict[str, Any]:
+    return {"painting": spec.model.painting}
+
+
+def files(spec: Any) -> list[Path]:
+    return [spec.resolve(spec.model.painting)]
+
+
+def check(spec: Any) -> list[tuple[str, str, str]]:
+    from tactilemake.tasks.inputs import file_problem
+
+    problem = file_problem(spec, spec.model.painting, PAINTING_SUFFIXES)
+    return [("painting", "painting", problem)] if problem else []
+
+
+def read_painting(path: Path, shown: str, shape: tuple[int, int]) -> Any:
+    """The painting's luminance resampled onto the (rows, cols) grid; ValueError if unreadable or
+    of another aspect ratio than the grid."""
+    import numpy as np
+    from PIL import Image
+
+    from tactilemake.stages.texture import luminance
+
+    try:
+        with Image.open(path) as im:
+            im.load()
+            grey = im.convert("RGB") if im.mode not in ("L", "I;16", "I", "F") else im
+            lum = luminance(np.asarray(grey))
+    except OSError as exc:
+        raise ValueError(f"{shown} cannot be read as an image ({exc}); export it again") from None
+    rows, cols = shape
+    h, w = lum.shape
+    ratio = (w / h) / (cols / rows)
+    if abs(ratio - 1) > ASPECT_TOLERANCE:
+        raise ValueError(
+            f"{shown} is {w} x {h} pixels (aspect {w / h:.4f}) but the drawing's grid is {cols} x {rows} "
+            f"(aspect {cols / rows:.4f}); crop the painting to the drawing's frame (they may differ by "
+            f"{ASPECT_TOLERANCE:.0%})"
+        )
+    if (h, w) != (rows, cols):
+        lum = np.asarray(Image.fromarray(lum, mode="F").resize((cols, rows), Image.Resampling.BILINEAR))
+    return np.clip(lum, 0, 1).astype(np.float32)
+
+
+def run(ctx: TaskContext, params: Params, heights: ReliefHeights) -> ReliefSurface:
+    import numpy as np
+
+    from tactilemake.stages.texture import texture_mm
+    from tactilemake.tasks.inputs import field_error, shown
+
+    path = ctx.job.files[0]
+    try:
+        lum = read_painting(Path(path), shown(ctx.job, path), heights.shape)
+    except ValueError as exc:
+        raise field_error(ctx.job, "painting", str(exc)) from None
+    relief = heights.height_mm
+    texture = texture_mm(
+        lum,
+        relief,
+        pixel_mm=heights.pixel_mm,
+        sigma_r_mm=params.range_layers * heights.layer_mm,
+        finest_mm=params.finest_mm,
+        gains=params.gains,
+        clip=params.clip,
+        amplitude_mm=params.texture_mm,
+    )
+    z = heights.base_mm + relief + texture
+    low = z < heights.base_mm
+    if low.any():
+        ctx.note(
+            f"the texture dips below the base on {low.mean():.1%} of the relief; it is cut off at the "
+            f"base there (lower texture_mm, or raise the back with min_layer)"
+        )
+    return ReliefSurface(np.maximum(z, heights.base_mm).astype(np.float32), heights.pixel_mm, heights.base_mm)
