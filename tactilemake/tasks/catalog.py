@@ -18,6 +18,9 @@ from tactilemake.tasks.base import Stage, complete
 #: tactilemake's own stage modules. A new stage is a module in tactilemake/tasks/ and a line here.
 MODULES = (
     "tactilemake.tasks.areas",
+    "tactilemake.tasks.clusters",
+    "tactilemake.tasks.segment",
+    "tactilemake.tasks.segment_preview",
     "tactilemake.tasks.heights",
     "tactilemake.tasks.relief",
     "tactilemake.tasks.heightfield",
@@ -31,6 +34,15 @@ MODULES = (
     "tactilemake.tasks.mesh",
     "tactilemake.tasks.shade",
     "tactilemake.tasks.manifest",
+    "tactilemake.tasks.parts",
+    "tactilemake.tasks.view",
+    "tactilemake.tasks.bas_relief",
+    "tactilemake.tasks.outline_relief",
+    "tactilemake.tasks.outline_paper",
+    "tactilemake.tasks.textures",
+    "tactilemake.tasks.pattern_relief",
+    "tactilemake.tasks.pattern_paper",
+    "tactilemake.tasks.planes",
 )
 ENTRY_POINTS = "tactilemake.stages"
 
