@@ -11,15 +11,14 @@ from pydantic import Field
 from tactilemake.core.heightfield import ReliefHeights
 from tactilemake.core.surface import ReliefSurface
 from tactilemake.speclang.model import NonNegativeMM, Number, PositiveMM, StageParams, at_most
+from tactilemake.speclang.painting import PAINTING_FIELD, PAINTING_SUFFIXES
 from tactilemake.tasks.base import TaskContext
 
 NAME = "texture"
 DOC = "relief height field + painting -> relief surface with the painting's texture (8 DoG bands)"
 READS = (ReliefHeights,)
 MAKES = ReliefSurface
-PAINTING_SUFFIXES = (".png", ".jpg", ".jpeg", ".tif", ".tiff")
-SPEC_FIELDS = {"painting": (str | None, None)}
-REQUIRES = ("painting",)
+SPEC_FIELDS = {"painting": PAINTING_FIELD}
 #: The painting's aspect ratio may differ from the drawing's by this much (it is resampled).
 ASPECT_TOLERANCE = 0.01
 
@@ -41,36 +40,48 @@ class Params(StageParams):
     range_layers: Annotated[Number, Field(gt=0, le=10)] = 0.5
 
 
+def _painting(spec: Any) -> tuple[str, str | None]:
+    """The field that names the painting (``painting``, else the edge source's ``image``) and its path."""
+    m = spec.model
+    if m.painting is not None:
+        return "painting", str(m.painting)
+    return "source.image", getattr(m.source, "image", None)
+
+
 def values(spec: Any) -> dict[str, Any]:
-    return {"painting": spec.model.painting}
+    field, rel = _painting(spec)
+    return {"painting": rel, "field": field}
 
 
 def files(spec: Any) -> list[Path]:
-    return [spec.resolve(spec.model.painting)]
+    rel = _painting(spec)[1]
+    return [spec.resolve(rel)] if rel else []
 
 
 def check(spec: Any) -> list[tuple[str, str, str]]:
     from tactilemake.tasks.inputs import file_problem
 
-    problem = file_problem(spec, spec.model.painting, PAINTING_SUFFIXES)
-    return [("painting", "painting", problem)] if problem else []
+    field, rel = _painting(spec)
+    if rel is None:
+        message = (
+            "required field is missing: the textured relief takes its texture from the painting's "
+            "brightness; give painting: <image file>"
+        )
+        return [("painting", "", message)]
+    problem = file_problem(spec, rel, PAINTING_SUFFIXES)
+    return [(field, field, problem)] if problem else []
 
 
-def read_painting(path: Path, shown: str, shape: tuple[int, int]) -> Any:
-    """The painting's luminance resampled onto the (rows, cols) grid; ValueError if unreadable or
-    of another aspect ratio than the grid."""
+def painting_luminance(path: Path, shown: str, shape: tuple[int, int]) -> Any:
+    """The painting's luminance resampled onto the (rows, cols) grid; ValueError if it has
+    another aspect ratio than the grid (a DrawingProblem if it cannot be read)."""
     import numpy as np
     from PIL import Image
 
+    from tactilemake.io.painting import read_painting
     from tactilemake.stages.texture import luminance
 
-    try:
-        with Image.open(path) as im:
-            im.load()
-            grey = im.convert("RGB") if im.mode not in ("L", "I;16", "I", "F") else im
-            lum = luminance(np.asarray(grey))
-    except OSError as exc:
-        raise ValueError(f"{shown} cannot be read as an image ({exc}); export it again") from None
+    lum = luminance(read_painting(path, shown))
     rows, cols = shape
     h, w = lum.shape
     ratio = (w / h) / (cols / rows)
@@ -88,14 +99,15 @@ def read_painting(path: Path, shown: str, shape: tuple[int, int]) -> Any:
 def run(ctx: TaskContext, params: Params, heights: ReliefHeights) -> ReliefSurface:
     import numpy as np
 
+    from tactilemake.core.errors import DrawingProblem
     from tactilemake.stages.texture import texture_mm
     from tactilemake.tasks.inputs import field_error, shown
 
-    path = ctx.job.files[0]
+    path, field = ctx.job.files[0], ctx.values["field"]
     try:
-        lum = read_painting(Path(path), shown(ctx.job, path), heights.shape)
-    except ValueError as exc:
-        raise field_error(ctx.job, "painting", str(exc)) from None
+        lum = painting_luminance(Path(path), shown(ctx.job, path), heights.shape)
+    except (ValueError, DrawingProblem) as exc:
+        raise field_error(ctx.job, field, str(exc)) from None
     relief = heights.height_mm
     texture = texture_mm(
         lum,
