@@ -102,3 +102,29 @@ def test_gains_must_be_eight(cli, textured):
     result = cli("-C", str(textured.root), "validate")
     assert result.code == 1
     assert result.err.startswith("specs/t.yaml:15: outputs[0].gains: ")
+
+
+def test_a_correction_layer_raises_its_box(cli, textured):
+    from PIL import Image
+
+    from tactilemake.core.files import read_npy
+
+    Image.fromarray(np.full((10, 20), 65535, dtype=np.uint16)).save(textured.root / "specs" / "face.png")
+    textured.edit(
+        "painting: painting.png\n",
+        "painting: painting.png\ncorrections:\n"
+        "  - {depth: face.png, box: [35, 5, 20, 10], depth_mm: 2, blend_mm: 0}\n",
+    )
+    assert cli("-C", str(textured.root), "build").code == 0
+    height = read_npy(textured.root / "out" / "t" / ".build" / "heightfield" / "height_mm.npy")
+    # right is layer 1 of 2 (5 mm); the box (cols 35..54, rows 5..14, in the PNG's pixels) adds 2 mm.
+    assert height[5:15, 35:55].min() == pytest.approx(7.0) and height[20, 40] == pytest.approx(5.0)
+
+
+def test_a_missing_correction_map(cli, textured):
+    textured.edit(
+        "painting: painting.png\n",
+        "painting: painting.png\ncorrections:\n  - {depth: no.png, box: [0, 0, 1, 1], depth_mm: 1}\n",
+    )
+    result = cli("-C", str(textured.root), "validate")
+    assert result.err == "specs/t.yaml:14: corrections[0].depth: file not found: specs/no.png\n"

@@ -145,7 +145,7 @@ def find_levels(guide: np.ndarray, sigma_r: float) -> Levels:
         inner = occupied[(occ_lo + q > a) & (occ_lo < b)]
         inner = np.setdiff1d(inner, flat_bins)
         if b - a > sigma_r and len(inner):
-            steps = math.ceil((b - a) / sigma_r)
+            steps = math.ceil((b - a) / (sigma_r - q))  # snapped to bin edges: still <= sigma_r
             for j in range(1, steps):
                 edge = lo + (round((a + (b - a) * j / steps - lo) / q) - 0.5) * q
                 if a < edge < b:
