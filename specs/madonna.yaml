@@ -10,6 +10,9 @@ artist: after Raphael (drawing by the tactilemake team)
 year: 1506
 source:
   edges: madonna/edges.svg
+# The textured relief's texture comes from this picture's brightness: a stand-in painted by
+# madonna/make_painting.py in the drawing's frame (300 x 400 px; resampled onto the 0.2 mm grid).
+painting: madonna/painting.png
 width_mm: 300
 pixel_mm: 0.2
 areas:
@@ -125,3 +128,8 @@ depth:
   - mary_hand_right > christ_body
 outputs:
   - kind: layered-depth-diagram
+  # A relief to mill in Corian or cast (Reichinger et al. 2011, section 5): the same depth
+  # relations as free heights, the back layers a little thinner (gamma), the painting's texture on
+  # top; relief.stl / relief.3mf and a shaded preview in out/madonna/textured-relief/.
+  - kind: textured-relief
+    gamma: 1.5

@@ -119,11 +119,11 @@ def run(ctx: TaskContext, params: Params, heights: ReliefHeights) -> ReliefSurfa
         clip=params.clip,
         amplitude_mm=params.texture_mm,
     )
-    z = heights.base_mm + relief + texture
-    low = z < heights.base_mm
-    if low.any():
-        ctx.note(
-            f"the texture dips below the base on {low.mean():.1%} of the relief; it is cut off at the "
-            f"base there (lower texture_mm, or raise the back with min_layer)"
-        )
-    return ReliefSurface(np.maximum(z, heights.base_mm).astype(np.float32), heights.pixel_mm, heights.base_mm)
+    top = relief + texture
+    # Where the texture dips below the back of the relief, lift the whole relief by the deepest
+    # dip rather than cut the texture off: the base stays base_mm thick and flat.
+    lift = max(0.0, -float(top.min()))
+    if lift > 0:
+        ctx.note(f"the texture dips {lift:.2f} mm below the back of the relief; the relief is raised by that")
+    z = (heights.base_mm + lift + top).astype(np.float32)
+    return ReliefSurface(z, heights.pixel_mm, heights.base_mm)

@@ -92,9 +92,10 @@ def test_levels_are_the_flat_heights_and_fill_slopes():
     levels = find_levels(guide, 0.5)
     assert levels.values[0] == 0.0 and levels.values[-1] == 3.0
     assert np.all(np.diff(levels.values) <= 0.5 + 1e-9)  # a slope lies between: filled
-    rebuilt = levels.values[levels.index] + levels.frac * np.diff(levels.values, append=levels.values[-1])[
-        levels.index
-    ]
+    rebuilt = (
+        levels.values[levels.index]
+        + levels.frac * np.diff(levels.values, append=levels.values[-1])[levels.index]
+    )
     assert np.abs(rebuilt - guide).max() < 1e-5
     assert not levels.frac[:30].any()  # flat pixels sit on a level exactly
 
