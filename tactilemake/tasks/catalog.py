@@ -23,6 +23,8 @@ MODULES = (
     "tactilemake.tasks.segment_preview",
     "tactilemake.tasks.heights",
     "tactilemake.tasks.relief",
+    "tactilemake.tasks.heightfield",
+    "tactilemake.tasks.texture",
     "tactilemake.tasks.layers",
     "tactilemake.tasks.nest",
     "tactilemake.tasks.sheets",
