@@ -38,3 +38,10 @@ def check_file(name: str, data: bytes) -> None:
         head, tail = data[:64].split(), data[-64:].split()
         if head[:2] != [b"0", b"SECTION"] or tail[-2:] != [b"0", b"EOF"]:
             raise ValueError(f"{name} is not a complete DXF file")
+    elif suffix == "nc":
+        from tactilemake.io.gcode import parse_gcode
+
+        try:
+            parse_gcode(data.decode("ascii"))
+        except ValueError as exc:  # GcodeError, or bytes that are not ASCII
+            raise ValueError(f"{name} is not a G-code program these tools read ({exc})") from None

@@ -27,6 +27,8 @@ MODULES = (
     "tactilemake.tasks.guide",
     "tactilemake.tasks.preview",
     "tactilemake.tasks.manifest",
+    "tactilemake.tasks.cam",
+    "tactilemake.tasks.gcode",
 )
 ENTRY_POINTS = "tactilemake.stages"
 
