@@ -51,6 +51,7 @@ def check_file(name: str, data: bytes) -> None:
         except ValueError as exc:  # GcodeError, or bytes that are not ASCII
             raise ValueError(f"{name} is not a G-code program these tools read ({exc})") from None
 
+
 def _check_stl(name: str, data: bytes) -> None:
     """A binary STL: its triangle count matches its length, and every number is finite."""
     import numpy as np

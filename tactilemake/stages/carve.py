@@ -185,17 +185,3 @@ def compare(target: np.ndarray, carved: np.ndarray, pixel_mm: float) -> CarveChe
         excess_at=at(high),
         excess_p99_mm=float(np.percentile(diff, 99)),
     )
-
-
-def hillshade(
-    z: np.ndarray, pixel_mm: float, *, azimuth_deg: float = 315.0, altitude_deg: float = 45.0
-) -> np.ndarray:
-    """(H, W) uint8 shaded relief, lit from ``azimuth_deg`` (clockwise from the far edge,
-    row 0) at ``altitude_deg`` above the horizon."""
-    dz_dr, dz_dc = np.gradient(np.asarray(z, dtype=float), pixel_mm)
-    az, alt = math.radians(azimuth_deg), math.radians(altitude_deg)
-    # light direction in (col, -row, up): x to the right, y towards row 0
-    lx, ly, lz = math.sin(az) * math.cos(alt), math.cos(az) * math.cos(alt), math.sin(alt)
-    nx, ny, nz = -dz_dc, dz_dr, np.ones_like(dz_dc)
-    shade = (nx * lx + ny * ly + nz * lz) / np.sqrt(nx * nx + ny * ny + 1.0)
-    return np.clip(np.round(255 * shade), 0, 255).astype(np.uint8)

@@ -86,7 +86,8 @@ def run(ctx: TaskContext, params: Params, surface: ReliefSurface, paths: Toolpat
     from tactilemake.core.digest import digest
     from tactilemake.io.gcode import ProgramPass, gcode_program, parse_gcode
     from tactilemake.io.png import png_bytes
-    from tactilemake.stages.carve import carve, compare, deepest_entry, hillshade
+    from tactilemake.stages.carve import carve, compare, deepest_entry
+    from tactilemake.stages.hillshade import hillshade
     from tactilemake.tasks.cam import ToolParams, make_tool
 
     dialect = ctx.job.format or FORMATS[0]
@@ -177,14 +178,14 @@ def run(ctx: TaskContext, params: Params, surface: ReliefSurface, paths: Toolpat
     )
     for file, text in texts.items():
         ctx.write_text(file, text)
-    image = hillshade(carved, surface.pixel_mm)
+    image = np.round(30 + 225 * hillshade(carved, surface.pixel_mm, 315.0, 45.0)).astype(np.uint8)  # as shade
     longest = max(image.shape)
     if longest > params.preview_px:
         from PIL import Image
 
         f = params.preview_px / longest
         size = (max(1, round(image.shape[1] * f)), max(1, round(image.shape[0] * f)))
-        image = np.asarray(Image.fromarray(image).resize(size, Image.Resampling.BILINEAR))
+        image = np.asarray(Image.fromarray(image).resize(size, Image.Resampling.BOX))
     what = "simulated carve of the G-code programs, hillshaded (light from the upper left)"
     ctx.write_bytes("carve.png", png_bytes(image, ctx.metadata(), description=what))
     import json

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tactilemake.stages.carve import _samples, carve, compare, hillshade
+from tactilemake.stages.carve import _samples, carve, compare
 from tactilemake.stages.cutter import Tool
 from tactilemake.stages.toolpaths import finishing_pass
 
@@ -51,10 +51,3 @@ def test_compare_finds_the_deepest_and_the_highest_place():
     carved[2, 1] = 0.5
     c = compare(target, carved, 0.5)
     assert (c.gouge_mm, c.gouge_at, c.excess_mm, c.excess_at) == (0.02, (1.5, 1.0), 0.5, (0.5, 0.0))
-
-
-def test_hillshade_lights_slopes_facing_the_upper_left():
-    r, c = np.mgrid[0:10, 0:10]
-    towards = hillshade((c + r) * 0.3, 1.0)  # rises to the lower right: faces the upper left
-    away = hillshade(-(c + r) * 0.3, 1.0)
-    assert towards.dtype == np.uint8 and (towards > away).all()

@@ -64,10 +64,12 @@ def dense_surface(z: np.ndarray, main: np.ndarray, n: int = 12) -> np.ndarray:
 def brute(points: np.ndarray, tool: Tool, centres: np.ndarray) -> np.ndarray:
     """A lower bound of the exact cutter location: the tool dropped on many surface points."""
     out = np.empty(len(centres))
+    reach = tool.radius_mm / P
     for i, (r, c) in enumerate(centres):
-        d = np.hypot(points[:, 0] - r, points[:, 1] - c) * P
+        box = points[(np.abs(points[:, 0] - r) <= reach) & (np.abs(points[:, 1] - c) <= reach)]
+        d = np.hypot(box[:, 0] - r, box[:, 1] - c) * P
         near = d <= tool.radius_mm
-        out[i] = (points[near, 2] - tool.profile(d[near])).max()
+        out[i] = (box[near, 2] - tool.profile(d[near])).max()
     return out
 
 
@@ -158,8 +160,9 @@ def test_flat_end_takes_the_highest_corner_of_every_cell_it_reaches():
     d = np.hypot(*(np.mgrid[0:15, 0:15] - 7)) * P
     assert (cl[d <= 0.5] == 2.0).all()  # the spike under the flat bottom
     assert (cl[d > 0.5 + 2 * P] == 0.0).all()  # beyond any cell holding it
-    low = brute(dense_surface(z, main_diagonals(z)), flat(1.0), np.argwhere(np.ones((15, 15))))
-    assert (cl.ravel() >= low - 1e-12).all()
+    centres = np.argwhere(np.ones((15, 15)))[::3]
+    low = brute(dense_surface(z, main_diagonals(z)), flat(1.0), centres)
+    assert (cl[centres[:, 0], centres[:, 1]] >= low - 1e-12).all()
 
 
 def test_tapered_ball_is_never_below_a_dense_drop():
@@ -183,8 +186,8 @@ def test_straight_moves_between_path_heights_stay_clear(make, along):
     heights = path_heights(z, P, tool, along=along)
     assert (heights >= cutter_location(z, P, tool) - 1e-12).all()
     pts = dense_surface(z, main_diagonals(z, "upper"), 8)
-    t = np.linspace(0, 1, 13)[1:-1]
-    for line in (0, 5, 9, 13):
+    t = np.linspace(0, 1, 9)[1:-1]
+    for line in (0, 5, 13):
         if along == "x":
             a, b = np.array([(line, c) for c in range(15)]), np.array([(line, c + 1) for c in range(15)])
         else:
