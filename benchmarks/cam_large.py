@@ -6,7 +6,8 @@
 (10 mm over a 5 mm base). The steps are those of the ``cam`` and ``gcode`` stages for one
 finishing pass with a 3 mm ball (stepover 0.4 mm, along x): tool offset and raster, G-code text,
 reading it back, the gouge check against the tool offset, the simulated carve and the
-comparison with the target. ``--roughing`` adds a 6 mm flat-end roughing pass (its tool offset,
+comparison with the target; ``--stl`` adds the ``mesh`` stage's steps (adaptive mesh at
+0.05 mm, manifold check, binary STL). ``--roughing`` adds a 6 mm flat-end roughing pass (its tool offset,
 raster, text, check and carve). CPU seconds from resource.getrusage (both threads counted);
 peak memory is the process's maximum resident set.
 """
@@ -35,6 +36,7 @@ def main() -> None:
     ap.add_argument("--cols", type=int, default=2800)
     ap.add_argument("--pixel-mm", type=float, default=0.2)
     ap.add_argument("--roughing", action="store_true")
+    ap.add_argument("--stl", action="store_true", help="also the mesh stage: adaptive mesh, check, STL bytes")
     args = ap.parse_args()
 
     from relief_mesh import synthetic
@@ -109,6 +111,14 @@ def main() -> None:
             f"deepest below the tool offset {depth:.4f} mm, carve deepest {found.gouge_mm:.4f} mm, "
             f"most left {found.excess_mm:.3f} mm, 99 % within {found.excess_p99_mm:.3f} mm"
         )
+    if args.stl:
+        from tactilemake.io.mesh import stl_bytes
+        from tactilemake.stages.relief_mesh import check_solid, mesh_surface
+
+        v, f, err = step("mesh: adaptive triangulation", mesh_surface, z.astype(np.float32), p, 0.05)
+        step("mesh: manifold check", check_solid, v, f)
+        stl = step("mesh: STL bytes", stl_bytes, v, f, {})
+        print(f"mesh: {len(f):,} triangles, error {err:.4f} mm, {len(stl) / 1e6:.1f} MB of STL")
     total_cpu = sum(t[1] for t in times)
     print(
         f"surface {args.rows} x {args.cols} at {p} mm "

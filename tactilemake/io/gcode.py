@@ -43,45 +43,64 @@ def _num(v: float) -> str:
 
 
 def _moves(points: np.ndarray, moves: np.ndarray, tool: dict[str, Any], state: dict[str, Any]) -> list[str]:
-    """The motion lines, modal: a word only where it changes."""
-    out = []
+    """The motion lines, modal: a word only where it changes.
+
+    Worked out on whole micrometres for all points at once; only the text is made point by
+    point, and the common raster line (``X.. Z..``, nothing else new) with one format."""
+    n = len(points)
+    if n == 0:
+        return []
+    q = np.round(points * 1000).astype(np.int64)  # (n, 3) micrometres
+    unset = np.iinfo(np.int64).min
+    before = np.array(
+        [unset if state[k] is None else round(float(state[k]) * 1000) for k in "xyz"], dtype=np.int64
+    )
+    prev = np.vstack([before[None, :], q[:-1]])
+    keep = (q != prev).any(axis=1)  # a point where the tool already is says nothing
+    q, kinds = q[keep], moves[keep]
+    if len(q) == 0:
+        return []
+    prev = np.vstack([before[None, :], q[:-1]])
+    changed = q != prev  # (m, 3)
+    g = np.where(kinds == RAPID, 0, 1)
+    g_before = {None: -1, "G0": 0, "G1": 1}[state["g"]]
+    new_g = g != np.concatenate([[g_before], g[:-1]])
+    fcode = np.where(kinds == RAPID, 0, np.where(kinds == PLUNGE, 2, 1))
     feed, plunge = _num(float(tool["feed_mm_min"])), _num(float(tool["plunge_mm_min"]))
-    # whole micrometres: text from integers, each distinct x and y formatted once
-    q = np.round(points * 1000).astype(np.int64)
-    table: dict[int, str] = {}
-
-    def text(v: int) -> str:
-        t = table.get(v)
-        if t is None:
-            t = table[v] = _num(v / 1000)
-        return t
-
-    g, x, y, z, f = state["g"], state["x"], state["y"], state["z"], state["f"]
-    for (xi, yi, zi), kind in zip(q.tolist(), moves.tolist(), strict=True):
-        xs, ys, zs = text(xi), text(yi), _num(zi / 1000)
+    f_before = {None: 0, feed: 1, plunge: 2}.get(state["f"], -1)
+    # the F in force before each point: the last feed move's, carried over rapids
+    idx = np.where(fcode > 0, np.arange(len(fcode)), -1)
+    last = np.maximum.accumulate(idx)
+    f_prev = np.where(last >= 0, fcode[np.maximum(last, 0)], f_before)
+    f_prev = np.concatenate([[f_before], f_prev[:-1]])
+    new_f = (fcode > 0) & (fcode != f_prev)
+    common = changed[:, 0] & ~changed[:, 1] & changed[:, 2] & ~new_g & ~new_f
+    xs, ys, zs = (q[:, k].tolist() for k in range(3))
+    out = []
+    for i, (x, y, z) in enumerate(zip(xs, ys, zs, strict=True)):
+        if common[i]:
+            out.append(f"X{x / 1000:.3f} Z{z / 1000:.3f}")
+            continue
         words = []
-        if xs != x:
-            words.append("X" + xs)
-            x = xs
-        if ys != y:
-            words.append("Y" + ys)
-            y = ys
-        if zs != z:
-            words.append("Z" + zs)
-            z = zs
-        if not words:
-            continue  # already there
-        if kind != RAPID:
-            fi = plunge if kind == PLUNGE else feed
-            if fi != f:
-                words.append("F" + fi)
-                f = fi
-        gi = "G0" if kind == RAPID else "G1"
-        if gi != g:
-            words.insert(0, gi)
-            g = gi
+        if new_g[i]:
+            words.append("G0" if g[i] == 0 else "G1")
+        if changed[i, 0]:
+            words.append(f"X{x / 1000:.3f}")
+        if changed[i, 1]:
+            words.append(f"Y{y / 1000:.3f}")
+        if changed[i, 2]:
+            words.append(f"Z{z / 1000:.3f}")
+        if new_f[i]:
+            words.append("F" + (plunge if fcode[i] == 2 else feed))
         out.append(" ".join(words))
-    state.update(g=g, x=x, y=y, z=z, f=f)
+    last_f = fcode[fcode > 0]
+    state.update(
+        g="G0" if g[-1] == 0 else "G1",
+        x=_num(xs[-1] / 1000),
+        y=_num(ys[-1] / 1000),
+        z=_num(zs[-1] / 1000),
+        f=state["f"] if len(last_f) == 0 else (plunge if last_f[-1] == 2 else feed),
+    )
     return out
 
 
