@@ -249,3 +249,19 @@ def test_the_recipe_in_the_docs_fits_the_stages(tmp_path):
     gcode.Params.model_validate(steps["gcode"]["params"])
     plan = cam.run(context(tmp_path, "cam"), cam_params, relief())
     assert [p["tool"]["name"] for p in plan.passes] == ["flat6", "ball3"]
+
+
+def test_a_stock_lower_than_the_relief(tmp_path):
+    with pytest.raises(StageError) as err:
+        cam.run(context(tmp_path, "cam"), params(stock_mm=5.0), relief())
+    assert (
+        str(err.value) == "relief:cam: stock_mm 5 is lower than the relief, whose highest point is 9.801 mm"
+    )
+
+
+def test_a_higher_stock_is_roughed_from_its_top(tmp_path):
+    plan = cam.run(context(tmp_path, "cam"), params(stock_mm=12.0), relief())
+    rough, moves = plan.pass_points(0)
+    assert plan.stock_mm[2] == 12.0 and plan.safe_z_mm == 17.0
+    # in from the safe height, down to the first level: one stepdown (2 mm) under the block's top
+    assert moves[:2].tolist() == [0, 2] and rough[:2, 2].tolist() == [17.0, 10.0]
