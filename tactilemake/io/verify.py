@@ -43,6 +43,14 @@ def check_file(name: str, data: bytes) -> None:
     elif suffix == "3mf":
         _check_3mf(name, data)
 
+    elif suffix == "nc":
+        from tactilemake.io.gcode import parse_gcode
+
+        try:
+            parse_gcode(data.decode("ascii"))
+        except ValueError as exc:  # GcodeError, or bytes that are not ASCII
+            raise ValueError(f"{name} is not a G-code program these tools read ({exc})") from None
+
 
 def _check_stl(name: str, data: bytes) -> None:
     """A binary STL: its triangle count matches its length, and every number is finite."""

@@ -43,6 +43,8 @@ MODULES = (
     "tactilemake.tasks.pattern_relief",
     "tactilemake.tasks.pattern_paper",
     "tactilemake.tasks.planes",
+    "tactilemake.tasks.cam",
+    "tactilemake.tasks.gcode",
 )
 ENTRY_POINTS = "tactilemake.stages"
 
