@@ -133,3 +133,7 @@ outputs:
   # top; relief.stl / relief.3mf and a shaded preview in out/madonna/textured-relief/.
   - kind: textured-relief
     gamma: 1.5
+  # The same relief as G-code for a CNC mill (docs/cnc-relief.md): roughing.nc (6 mm flat end),
+  # finishing.nc (3 mm ball), checked for gouges; a simulated carve in carve.png.
+  - kind: cnc-relief
+    gamma: 1.5

@@ -227,26 +227,23 @@ def test_pass_and_tool_mistakes_are_named(change, message):
     assert err.value.errors()[0]["msg"] == f"Value error, {message}"
 
 
-def test_the_recipe_in_the_docs_fits_the_stages(tmp_path):
-    """docs/cnc-relief.md gives the standard recipe until heightfield and texture are in the
-    catalog: its cam and gcode steps must validate, and every other stage must exist."""
+def test_the_recipe_loads_and_the_docs_show_it(tmp_path):
     import re
     from pathlib import Path
 
     import yaml
 
-    from tactilemake.tasks.catalog import catalog
+    from tactilemake.recipes import load_recipes
 
-    text = (Path(__file__).resolve().parents[1] / "docs" / "cnc-relief.md").read_text(encoding="utf-8")
-    recipe = yaml.safe_load(re.search(r"## The recipe\n.*?```yaml\n(.*?)```", text, re.S).group(1))
-    assert recipe["name"] == "cnc-relief"
-    steps = {s["stage"]: s for s in recipe["stages"]}
-    pending = {"heightfield", "texture"}
-    assert set(steps) - set(catalog()) <= pending
-    cam_params = cam.Params.model_validate(steps["cam"]["params"])
+    root = Path(__file__).resolve().parents[1]
+    text = (root / "docs" / "cnc-relief.md").read_text(encoding="utf-8")
+    shown = re.search(r"## The recipe\n.*?```yaml\n(.*?)```", text, re.S).group(1)
+    shipped = (root / "tactilemake" / "recipes" / "cnc-relief.yaml").read_text(encoding="utf-8")
+    assert yaml.safe_load(shown) == yaml.safe_load(shipped)
+    recipe = load_recipes(tmp_path).recipes["cnc-relief"]
+    steps = {s.stage: s for s in recipe.stages}
+    cam_params = cam.Params.model_validate(steps["cam"].params)
     assert cam_params.roughing.tool == "flat6" and [f.tool for f in cam_params.finishing] == ["ball3"]
-    assert steps["gcode"]["format"] in gcode.FORMATS
-    gcode.Params.model_validate(steps["gcode"]["params"])
     plan = cam.run(context(tmp_path, "cam"), cam_params, relief())
     assert [p["tool"]["name"] for p in plan.passes] == ["flat6", "ball3"]
 
