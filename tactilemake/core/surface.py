@@ -52,4 +52,6 @@ class ReliefSurface(Artifact):
 
     @classmethod
     def from_json(cls, data: dict[str, Any], arrays: dict[str, Any]) -> ReliefSurface:
-        return cls(np.asarray(arrays["z_mm"], dtype=np.float32), float(data["pixel_mm"]), float(data["base_mm"]))
+        return cls(
+            np.asarray(arrays["z_mm"], dtype=np.float32), float(data["pixel_mm"]), float(data["base_mm"])
+        )
