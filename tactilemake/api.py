@@ -109,7 +109,14 @@ def plan_targets(project: Path, targets: list[str] | tuple[str, ...] = ()) -> li
 
 
 def build(
-    project: Path, targets: list[str] | tuple[str, ...] = (), *, jobs: int = 1, stream: IO[str] | None = None
+    project: Path,
+    targets: list[str] | tuple[str, ...] = (),
+    *,
+    jobs: int = 1,
+    stream: IO[str] | None = None,
+    cache: bool = True,
+    executor: str = "doit",
+    address: str = "",
 ) -> BuildReport:
     """Bring every output of the specs up to date; return what happened to each task.
 
@@ -118,6 +125,12 @@ def build(
     need are brought up to date. One build of a project runs at a time: a second one waits for
     the first (see :mod:`tactilemake.engine.lock`). ``jobs`` is capped by the task count and
     the processors.
+
+    With a shared cache in the project's configuration (docs/cache.md) and ``cache`` true, every
+    task first looks for its result there and publishes what it computes (if the configuration
+    lets it write). ``executor`` "local" or "dask" first builds each spec as one task of a pool of
+    ``jobs`` exhibit builds or of a Dask cluster (``address``, or a LocalCluster), through the
+    cache, and then takes their results from it (:mod:`tactilemake.engine.distribute`).
     """
     import os
 
@@ -141,6 +154,7 @@ def build(
     before = stamp.snapshot(project, paths, [])
     specs, recipes = load_specs(project, paths)  # a spec with mistakes stops here, out/ untouched
     tasks = plan(specs, recipes)
+    shared, config = _shared_cache(project) if cache else (None, None)
     chosen = select(tasks, names) if names else tasks
     out = str(out_paths.out_root(project))
     files = [f for t in tasks for f in t.file_dep if not f.startswith(out)]
@@ -155,9 +169,29 @@ def build(
         folders += [Path(target.rstrip("/")) for t in tasks for target in t.targets if target.endswith("/")]
         receipts.check_no_links(project, [Path(t.job.out) for t in tasks] + folders)
         remove_unplanned(project, [s.name for s in specs], tasks)  # the whole plan, even for a few tasks
+        elsewhere: list[dict] = []
+        if executor != "doit":
+            from tactilemake.engine.distribute import distributed_build
+
+            wanted = {t.job.spec for t in chosen}
+            elsewhere = distributed_build(
+                project,
+                [s for s in specs if s.name in wanted],
+                chosen,
+                shared,
+                executor=executor,
+                workers=jobs,
+                address=address,
+                dask=config.dask if config is not None else _no_dask(),
+                stream=stream or sys.stdout,
+            )
         jobs = max(1, min(jobs, len(chosen), os.cpu_count() or 1))
         with _term_as_interrupt():
-            report = run_tasks(chosen, project, jobs=jobs, stream=stream or sys.stdout)
+            report = run_tasks(chosen, project, jobs=jobs, stream=stream or sys.stdout, cache=shared)
+        if shared is not None and shared.write:
+            _record_times(shared, specs, tasks, report)
+        if elsewhere:
+            _check_taken(elsewhere, report, stream or sys.stdout)
         for spec in specs:  # folders whose files an earlier build wrote and this one took back
             receipts.remove_empty_dirs(out_paths.spec_dir(project, spec.name))
         if report.ok and not names:
@@ -166,6 +200,58 @@ def build(
             said = [(r.task, r.level, r.file, r.text) for r in report.remarks if r.level == "warning"]
             stamp.record(project, paths, before, after, written_files(tasks), [t.name for t in tasks], said)
     return report
+
+
+def _shared_cache(project: Path):
+    """The project's shared cache configuration (None: no cache) and its whole configuration;
+    the cache is opened here, so a missing extra or a bad URL stops the build before any task."""
+    from tactilemake.engine.cache import stage_cache
+    from tactilemake.engine.config import load_config
+
+    config = load_config(project)
+    if config.cache is not None:
+        stage_cache(config.cache)
+    return config.cache, config
+
+
+def _no_dask():
+    from tactilemake.engine.config import DaskConfig
+
+    return DaskConfig()
+
+
+def _record_times(shared, specs: list[SpecFile], tasks: list[PlannedTask], report: BuildReport) -> None:
+    """The seconds each fully built spec's stages took, for balancing CI shards (engine.shard)."""
+    from tactilemake.engine.cache import stage_cache
+
+    status = {t.name: t.status for t in report.tasks}
+    seconds: dict[str, float] = {}
+    for spec in specs:
+        mine = [t.name for t in tasks if t.job.spec == spec.name]
+        if mine and all(status.get(n) in ("run", "cached") for n in mine):
+            seconds[spec.shown] = sum(report.stage_seconds.get(n, 0.0) for n in mine)
+    import contextlib
+
+    with contextlib.suppress(Exception):  # advisory only: shards then balance by the records they find
+        stage_cache(shared).record_times(seconds)
+
+
+def _check_taken(elsewhere: list[dict], report: BuildReport, stream: IO[str]) -> None:
+    """After ``--executor``: every task an exhibit build finished must have come from the cache."""
+    done = {name for r in elsewhere for name, status in r.get("tasks", {}).items() if status != "failed"}
+    again = [t.name for t in report.tasks if t.status == "run" and t.name in done]
+    if again:
+        shown = ", ".join(again[:5]) + (f" and {len(again) - 5} more" if len(again) > 5 else "")
+        report.remarks.append(
+            Remark(
+                again[0],
+                "warning",
+                "",
+                f"{len(again)} tasks the exhibit builds had finished ran again here ({shown}): their results "
+                "did not reach this machine through the shared cache; do the workers use the same cache?",
+            )
+        )
+        stream.write(f"warning: {report.remarks[-1].text}\n")
 
 
 def _still_built(done: tuple[list[str], list[tuple[str, str, str, str]]], stream: IO[str]) -> BuildReport:
@@ -256,3 +342,82 @@ def clean(project: Path, targets: list[str] | tuple[str, ...] = ()) -> tuple[lis
             else:
                 removed.append(folder)
     return removed, left
+
+
+def shard_specs(
+    project: Path, targets: list[str] | tuple[str, ...], shard: tuple[int, int]
+) -> tuple[list[Path], dict]:
+    """The spec files of shard ``(i, N)`` among those ``targets`` name, and what the shard's
+    manifest records of the assignment (see :mod:`tactilemake.engine.shard`)."""
+    import os
+
+    from tactilemake.engine.shard import assign, assignment_digest
+
+    paths, names = split_targets(project, targets)
+    if names:
+        raise TactileError("--shard takes spec files and folders, not task names")
+    found = spec_paths(project, paths)
+    rel = [os.path.relpath(p, project) for p in found]
+    config, _ = _shared_cache(project)
+    seconds: dict[str, float] = {}
+    if config is not None:
+        from tactilemake.engine.cache import stage_cache
+
+        try:
+            seconds = stage_cache(config).times(rel)
+        except Exception:  # no records: every shard falls back to the stable hash alike
+            seconds = {}
+    index, count = shard
+    where = assign(rel, seconds, count)
+    mine = [p for p, r in zip(found, rel, strict=True) if where[r] == index]
+    info = {
+        "index": index,
+        "count": count,
+        "assignment": assignment_digest(rel, seconds, count),
+        "specs": rel,
+    }
+    return mine, info
+
+
+def build_manifest(project: Path, paths: list[Path], shard: dict | None = None) -> dict:
+    """The build manifest of the specs at ``paths``: per spec file, the output files its last
+    build wrote, by sha256 (from the receipts of its writer tasks)."""
+    import os
+
+    from tactilemake.engine import receipts
+    from tactilemake.engine.project import load_specs
+    from tactilemake.engine.shard import manifest
+    from tactilemake.tasks.catalog import catalog
+
+    exhibits: dict[str, dict] = {}
+    if paths:
+        specs, recipes = load_specs(project, paths)
+        stages = catalog()
+        tasks = plan(specs, recipes)
+        for spec in specs:
+            files: dict[str, str] = {}
+            for task in tasks:
+                if task.job.spec == spec.name and stages[task.job.stage].MAKES is None:
+                    data = receipts.read(Path(task.job.receipt))
+                    if data is not None and data["config"]:
+                        files.update(data["files"])
+            exhibits[os.path.relpath(spec.path, project)] = {
+                "name": spec.name,
+                "files": dict(sorted(files.items())),
+            }
+    return manifest(project, exhibits, shard)
+
+
+def verify_determinism(
+    project: Path,
+    targets: list[str] | tuple[str, ...] = (),
+    *,
+    sample: int = 3,
+    stream: IO[str] | None = None,
+):
+    """Build a sample of the specs twice, in separate processes with different hash seeds and
+    no shared cache, and compare every file; see :mod:`tactilemake.engine.determinism`."""
+    from tactilemake.engine.determinism import verify
+
+    specs, recipes = load(project, targets)
+    return verify(project, specs, plan(specs, recipes), sample=sample, stream=stream or sys.stdout)

@@ -61,7 +61,48 @@ def _parser(raising: bool = False) -> argparse.ArgumentParser:
         action="store_true",
         help="print a JSON report on stdout, whatever happens (human lines go to stderr)",
     )
+    b.add_argument("--no-cache", action="store_true", help="leave the shared cache alone (docs/cache.md)")
+    b.add_argument(
+        "--shard",
+        metavar="I/N",
+        help="build only the specs of shard I of N (balanced by the seconds the shared cache recorded)",
+    )
+    b.add_argument(
+        "--manifest", metavar="FILE", help="write the build manifest (output files by sha256) to FILE"
+    )
+    b.add_argument(
+        "--executor",
+        choices=("doit", "local", "dask"),
+        default="doit",
+        help="doit: this process (default); local: -j N exhibit builds at once; dask: one task per "
+        "exhibit on a Dask cluster. local and dask pass results through the shared cache",
+    )
+    b.add_argument(
+        "--address",
+        default="",
+        metavar="URL",
+        help="Dask scheduler (tcp://host:8786); default a LocalCluster",
+    )
     targets(sub.add_parser("validate", help="load and check specs and their inputs; build nothing"))
+    v = sub.add_parser(
+        "verify-determinism",
+        help="build a sample of specs twice, in separate processes with other hash seeds, and compare",
+    )
+    targets(v)
+    v.add_argument("--sample", type=int, default=3, metavar="N", help="how many specs to build (default 3)")
+    m = sub.add_parser("manifest", help="build manifests: join those of CI shards")
+    msub = m.add_subparsers(dest="manifest_command", required=True, metavar="ACTION", parser_class=cls)
+    mm = msub.add_parser(
+        "merge", help="join the manifests of the shards into the manifest of the whole build"
+    )
+    mm.add_argument("files", nargs="+", metavar="MANIFEST")
+    mm.add_argument("-o", "--output", metavar="FILE", help="write it here (default: stdout)")
+    k = sub.add_parser("cache", help="the shared stage cache")
+    ksub = k.add_subparsers(dest="cache_command", required=True, metavar="ACTION", parser_class=cls)
+    gc = ksub.add_parser("gc", help="delete the least recently used objects of a local cache")
+    gc.add_argument(
+        "--max-size", required=True, metavar="SIZE", help="what the cache may keep: 10G, 500MB, ..."
+    )
     targets(sub.add_parser("list", help="list specs and their outputs"))
     targets(sub.add_parser("graph", help="print the task graph as text"), tasks=True)
     c = sub.add_parser("clean", help="delete what specs built (out/<spec>/)")
@@ -73,16 +114,45 @@ def _parser(raising: bool = False) -> argparse.ArgumentParser:
 def cmd_build(args, project: Path) -> int:
     from tactilemake import api
 
-    if not args.json:
-        report = api.build(project, args.targets, jobs=args.jobs, stream=sys.stdout)
-        print(report.summary())
-        return 0 if report.ok else 1
+    stream = sys.stderr if args.json else sys.stdout
     # stdout is the JSON report's alone: whatever else would go there goes to stderr.
-    with contextlib.redirect_stdout(sys.stderr):
-        report = api.build(project, args.targets, jobs=args.jobs, stream=sys.stderr)
-    _print_json(report.as_json())
-    print(report.summary(), file=sys.stderr)
+    with contextlib.redirect_stdout(sys.stderr) if args.json else contextlib.nullcontext():
+        report, built = _build(args, project, stream)
+        if args.manifest:
+            from tactilemake.core.files import write_text
+            from tactilemake.engine.shard import dumps
+
+            write_text(Path(args.manifest), dumps(api.build_manifest(project, *built)))
+    if args.json:
+        _print_json(report.as_json())
+    print(report.summary(), file=stream)
     return 0 if report.ok else 1
+
+
+def _build(args, project: Path, stream):
+    """Run the build the arguments ask for; the report, and the specs and shard for the manifest."""
+    from tactilemake import api
+    from tactilemake.engine.report import BuildReport
+
+    options = {
+        "jobs": args.jobs,
+        "cache": not args.no_cache,
+        "executor": args.executor,
+        "address": args.address,
+    }
+    if args.shard is None:
+        report = api.build(project, args.targets, stream=stream, **options)
+        if not args.manifest:
+            return report, ([], None)
+        paths, names = api.split_targets(project, args.targets)
+        return report, (api.spec_paths(project, paths) if not names else [], None)
+    from tactilemake.engine.shard import parse_shard
+
+    mine, info = api.shard_specs(project, args.targets, parse_shard(args.shard))
+    print(f"shard {args.shard}: {len(mine)} of {len(info['specs'])} specs", file=stream)
+    if not mine:
+        return BuildReport(), ([], info)
+    return api.build(project, [str(p) for p in mine], stream=stream, **options), (mine, info)
 
 
 def _print_json(data: dict) -> None:
@@ -152,7 +222,60 @@ def cmd_clean(args, project: Path) -> int:
     return 0
 
 
+def cmd_verify_determinism(args, project: Path) -> int:
+    from tactilemake import api
+
+    if args.sample < 1:
+        raise TactileError(f"--sample must be at least 1, got {args.sample}")
+    verdict = api.verify_determinism(project, args.targets, sample=args.sample, stream=sys.stdout)
+    for line in verdict.failed + [f"differs: {d}" for d in verdict.differ[:20]]:
+        print(line)
+    word = "deterministic" if verdict.ok else "NOT deterministic"
+    print(f"{len(verdict.specs)} specs built twice, {verdict.files} files compared: {word}")
+    return 0 if verdict.ok else 1
+
+
+def cmd_manifest(args, project: Path) -> int:
+    from tactilemake.core.files import write_text
+    from tactilemake.engine.shard import dumps, merge
+
+    found = []
+    for name in args.files:
+        try:
+            found.append((name, json.loads(Path(name).read_text(encoding="utf-8"))))
+        except ValueError as exc:
+            raise TactileError(f"{name}: not JSON ({exc})") from None
+    text = dumps(merge(found))
+    if args.output:
+        write_text(Path(args.output), text)
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+def cmd_cache(args, project: Path) -> int:
+    from tactilemake.engine.cache import gc
+    from tactilemake.engine.config import load_config, parse_size
+
+    try:
+        limit = parse_size(args.max_size)
+    except ValueError as exc:
+        raise TactileError(f"--max-size: {exc}") from None
+    config = load_config(project)
+    if config.cache is None:
+        raise TactileError(
+            "cache gc: this project has no shared cache (set url in [tool.tactilemake.cache] of "
+            "pyproject.toml or [cache] of tactilemake.toml; docs/cache.md)"
+        )
+    deleted, freed, left = gc(config.cache, limit)
+    print(f"deleted {deleted} objects ({freed} bytes); the cache holds {left} bytes")
+    return 0
+
+
 COMMANDS = {
+    "verify-determinism": cmd_verify_determinism,
+    "manifest": cmd_manifest,
+    "cache": cmd_cache,
     "build": cmd_build,
     "validate": cmd_validate,
     "list": cmd_list,

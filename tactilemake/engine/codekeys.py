@@ -87,3 +87,7 @@ def code_key(module: str) -> str:
         h.update(b"\0" + name.encode() + b"\0")
         h.update(_source(path))
     return h.hexdigest()
+
+
+#: The modules a file imports (engine.cachekey reads the libraries among them).
+imports = _imports

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import time
 import traceback
 from pathlib import Path
 from typing import Any
@@ -12,7 +13,9 @@ from typing import Any
 from tactilemake.core.artifact import Artifact, ArtifactError
 from tactilemake.core.digest import digest
 from tactilemake.core.errors import InputProblem, SpecError, StageError, TactileError
+from tactilemake.core.files import write_bytes
 from tactilemake.engine import paths, receipts
+from tactilemake.engine.config import CacheConfig
 from tactilemake.speclang.yamlfile import nearest_line
 from tactilemake.tasks.base import Job, TaskContext, spec_field
 from tactilemake.tasks.catalog import catalog
@@ -21,12 +24,13 @@ from tactilemake.tasks.catalog import catalog
 ERROR_LOG = ".tactilemake-errors.log"
 
 
-def run_job(job: Job) -> Any:
-    """doit action: run one stage; every failure becomes a doit TaskFailed with one clear message."""
+def run_job(job: Job, cache: CacheConfig | None = None) -> Any:
+    """doit action: run one stage, through the shared ``cache`` if the project has one; every
+    failure becomes a doit TaskFailed with one clear message."""
     from doit.exceptions import TaskFailed
 
     try:
-        return _run(job)
+        return _run(job, cache)
     except InputProblem as exc:
         where = spec_field(exc, job.drawing_field)
         error = SpecError(job.spec_file, [(nearest_line(job.lines, where), where, exc.message)])
@@ -55,13 +59,17 @@ def run_job(job: Job) -> Any:
         )
 
 
-def _run(job: Job) -> dict[str, Any] | None:
+def _run(job: Job, cache: CacheConfig | None = None) -> dict[str, Any] | None:
     stage = catalog()[job.stage]
     project, out = Path(job.project), Path(job.out)
     # The digests of the very files read, taken before loading them: a file changed in between
     # makes the receipt disagree with it, and the next build runs the task again.
     read = receipts.input_digests(project, job.reads)
-    inputs = [kind.load(Path(folder)) for kind, folder in zip(stage.READS, job.inputs, strict=True)]
+    shared = _Shared(job, stage, read, cache) if cache is not None else None
+    hit = shared.lookup() if shared is not None else None
+    inputs = (
+        [] if hit else [kind.load(Path(folder)) for kind, folder in zip(stage.READS, job.inputs, strict=True)]
+    )
     key = job.key(read)
     receipt = Path(job.receipt)
     before = receipts.read(receipt)
@@ -72,20 +80,30 @@ def _run(job: Job) -> dict[str, Any] | None:
         pending.append(out / rel)
         receipts.write_pending(receipt, before, pending, project)
 
-    ctx = TaskContext(job, key, before_write=record)
-    made = stage.run(ctx, job.params, *inputs)
-    if made is not None:
-        # The artifact records its content key, not the inputs hash: the same data saves the
-        # same bytes, whatever configuration upstream made it, so the tasks after it can be
-        # up to date (early cutoff). The inputs hash is in the receipt.
-        dataclasses.replace(made, key=content_key(made)).save(out)
-        written = [out / f for f in made.files()]
+    if hit is not None:  # the cache holds this very task's result: take its files
+        written = _take(out, hit[1], record)
+        remarks = list(hit[0].remarks)
+        assert shared is not None
+        shared.seconds = hit[0].seconds
     else:
-        written = [out / f for f in ctx.written]
+        ctx = TaskContext(job, key, before_write=record)
+        start = time.perf_counter()
+        made = stage.run(ctx, job.params, *inputs)
+        if made is not None:
+            # The artifact records its content key, not the inputs hash: the same data saves the
+            # same bytes, whatever configuration upstream made it, so the tasks after it can be
+            # up to date (early cutoff). The inputs hash is in the receipt.
+            dataclasses.replace(made, key=content_key(made)).save(out)
+            written = [out / f for f in made.files()]
+        else:
+            written = [out / f for f in ctx.written]
+        remarks = list(ctx.remarks)
+        if shared is not None:
+            shared.seconds = time.perf_counter() - start
+            written = shared.publish(out, written, remarks, record)
     if before is not None:  # fewer layers or sheets now: what this task wrote before goes
         receipts.forget_files(project, before, keep=set(written))
     receipts.write(receipt, project, job.task, job.config_key, key, written, read)
-    remarks = list(ctx.remarks)
     for folder in (t for t in stage.TARGETS if t.endswith("/")):
         strays = sorted(p.name for p in (out / folder).glob("*") if p not in written and not p.is_dir())
         if strays:
@@ -97,9 +115,125 @@ def _run(job: Job) -> dict[str, Any] | None:
                     f"alone: {shown}; delete them if they are old",
                 )
             )
-    if remarks:
-        return {"warnings": [f"{kind}: {job.spec_file}: {text}" for kind, text in remarks]}
-    return None
+    said = {"warnings": [f"{kind}: {job.spec_file}: {text}" for kind, text in remarks]} if remarks else None
+    if shared is not None:  # how the cache served the task (the reporter counts it)
+        return {**(said or {}), "cache": shared.status, "stage_seconds": round(shared.seconds, 3)}
+    return said
+
+
+def _take(out: Path, files: list[tuple[str, bytes]], record: Any) -> list[Path]:
+    """Write a cache entry's files into the task's folder, each recorded before it is written."""
+    written = []
+    for name, data in files:
+        record(name)
+        write_bytes(out / name, data)
+        written.append(out / name)
+    return written
+
+
+class _Shared:
+    """One task's use of the shared cache: its key, the lookup, the publishing of its result.
+
+    A cache that cannot be reached or written never fails the task: it runs, and says so."""
+
+    def __init__(self, job: Job, stage: Any, read: dict[str, str], config: CacheConfig):
+        from tactilemake.engine.cache import stage_cache
+
+        self.job, self.stage, self.config = job, stage, config
+        self.cache = stage_cache(config)
+        self.key = task_cache_key(job, stage, read, config.salt)
+        self.status = "miss"  # "hit" | "miss" | "published" | "adopted" | "error"
+        self.seconds = 0.0
+        self.said: list[tuple[str, str]] = []
+
+    def lookup(self) -> Any:
+        try:
+            hit = self.cache.lookup(self.key)
+        except Exception as exc:  # the network, credentials, a full disk: build without it
+            self._trouble("read", exc)
+            return None
+        if hit is not None:
+            self.status = "hit"
+        return hit
+
+    def _trouble(self, what: str, exc: Exception) -> None:
+        self.status = "error"
+        self.said.append(("warning", f"the shared cache could not be {what} ({type(exc).__name__}: {exc})"))
+
+    def publish(
+        self, out: Path, written: list[Path], remarks: list[tuple[str, str]], record: Any
+    ) -> list[Path]:
+        """Publish the result (if this build may write); return the files the task now has."""
+        from tactilemake.engine.cache import output_problem, sha256
+
+        own = list(remarks)  # what the stage said, published with its result
+        remarks.extend(self.said)
+        if not self.config.write:
+            return written
+        files = [(str(p.relative_to(out)), p.read_bytes()) for p in written]
+        bad = [problem for name, data in files if (problem := output_problem(name, data))]
+        if bad:
+            remarks.append(("note", f"{self.job.task}: not published to the shared cache: {bad[0]}"))
+            return written
+        try:
+            entry = self.cache.publish(self.key, self.job.stage, self.job.task, files, own, self.seconds)
+            mine = tuple((name, sha256(data), len(data)) for name, data in files)
+            if entry.files == mine:
+                self.status = "published"
+                return written
+            hit = self.cache.lookup(self.key)
+        except Exception as exc:
+            self._trouble("written", exc)
+            remarks.append(self.said[-1])
+            return written
+        self.status = "adopted"
+        remarks.append(
+            (
+                "warning",
+                f"{self.job.task} made other bytes than the shared cache holds for the same key "
+                f"{self.key[:12]}: the stage is not deterministic; this build takes the cached files, "
+                "as every machine does (run tactilemake verify-determinism)",
+            )
+        )
+        if hit is None:
+            return written
+        taken = _take(out, hit[1], record)
+        for stale in set(written) - set(taken):
+            stale.unlink(missing_ok=True)
+        return taken
+
+
+def task_cache_key(job: Job, stage: Any, read: dict[str, str], salt: str = "") -> str:
+    """The shared-cache key of ``job`` given the digests of what it reads (see engine.cachekey)."""
+    from tactilemake import __version__
+    from tactilemake.engine.cachekey import KeyParts, cache_key, library_versions
+    from tactilemake.engine.codekeys import code_key
+    from tactilemake.tasks.catalog import module_name
+
+    project = Path(job.project)
+    module = module_name(stage)
+
+    def rel(path: str) -> str:
+        return os.path.relpath(path, project)
+
+    upstream = [
+        [kind.__name__, {f: read[rel(str(Path(folder) / f))] for f in kind.files()}]
+        for kind, folder in zip(stage.READS, job.inputs, strict=True)
+    ]
+    parts = KeyParts(
+        stage=job.stage,
+        task=job.task,
+        code=code_key(module),
+        version=__version__,
+        libraries=dict(library_versions(module)),
+        params=job.params.model_dump(mode="json"),
+        config=job.config_key,
+        inputs={rel(f): read[rel(f)] for f in job.files},
+        upstream=upstream,
+        outputs=list(stage.MAKES.files()) if stage.MAKES is not None else list(stage.TARGETS),
+        salt=salt,
+    )
+    return cache_key(parts)
 
 
 def content_key(made: Artifact) -> str:

@@ -145,8 +145,9 @@ def _receipt_holds(task: Any, values: dict[str, Any], job: Job) -> bool:
     return receipts.holds(Path(job.receipt), project, job.config_key, inputs)
 
 
-def to_doit(task: PlannedTask) -> dict[str, Any]:
-    """The doit task dict for a planned task.
+def to_doit(task: PlannedTask, cache: Any = None) -> dict[str, Any]:
+    """The doit task dict for a planned task; ``cache`` (an engine.config.CacheConfig) makes its
+    run go through the shared stage cache.
 
     doit's file dependencies are the spec's input files only; upstream artifacts are ordered by
     ``task_dep`` and compared by the receipt check, by content, whatever doit's own state (saved
@@ -158,7 +159,7 @@ def to_doit(task: PlannedTask) -> dict[str, Any]:
 
     return {
         "basename": task.name,
-        "actions": [(run_job, [task.job])],
+        "actions": [(run_job, [task.job] if cache is None else [task.job, cache])],
         "file_dep": list(task.job.files),
         "task_dep": list(task.upstream),
         "targets": [t.rstrip("/") for t in task.targets],

@@ -40,7 +40,7 @@ class Remark:
 @dataclass
 class TaskReport:
     name: str
-    status: str  # "run" | "up-to-date" | "failed"
+    status: str  # "run" | "cached" (taken from the shared cache) | "up-to-date" | "failed"
     seconds: float
     message: str = ""
     #: The spec problems a failure points at (see :func:`problem_json`).
@@ -58,6 +58,8 @@ class BuildReport:
     tasks: list[TaskReport] = field(default_factory=list)
     #: What the tasks said, in the order they said it; an up-to-date task says it again.
     remarks: list[Remark] = field(default_factory=list)
+    #: Seconds each task's stage took to compute (for a cached task: when it was computed).
+    stage_seconds: dict[str, float] = field(default_factory=dict)
 
     def count(self, status: str) -> int:
         return sum(1 for t in self.tasks if t.status == status)
@@ -67,8 +69,10 @@ class BuildReport:
         return self.count("failed") == 0
 
     def summary(self) -> str:
+        cached = f", from cache {self.count('cached')}" if self.count("cached") else ""
         return (
-            f"built {self.count('run')}, up to date {self.count('up-to-date')}, failed {self.count('failed')}"
+            f"built {self.count('run')}{cached}, up to date {self.count('up-to-date')}, "
+            f"failed {self.count('failed')}"
         )
 
     def as_json(self) -> dict[str, Any]:

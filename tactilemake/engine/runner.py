@@ -66,7 +66,10 @@ class Reporter:
             self._bar.update(self._bar_task, description=task.name)
 
     def add_success(self, task):
-        self._done(task.name, "run")
+        values = task.values if isinstance(task.values, dict) else {}
+        self._done(task.name, "cached" if values.get("cache") == "hit" else "run")
+        if isinstance(values.get("stage_seconds"), int | float):
+            self.report.stage_seconds[task.name] = float(values["stage_seconds"])
         job = self.jobs.get(task.name)
         said = [Remark.parse(task.name, job.spec_file if job else "", line) for line in self._said(task)]
         self._tell(said)
@@ -124,7 +127,7 @@ class Reporter:
     def _done(self, name: str, status: str, message: str = "", problems: list | None = None) -> None:
         seconds = time.perf_counter() - self._start.pop(name, time.perf_counter())
         self.report.tasks.append(TaskReport(name, status, seconds, message, problems or []))
-        word = "built " if status == "run" else "FAILED"
+        word = {"run": "built ", "cached": "cached"}.get(status, "FAILED")
         self.say(f"{word} {name} ({seconds:.2f} s)")
         if message:
             self.say(message.rstrip())
@@ -166,7 +169,7 @@ def _content_checker():
     return ContentChecker
 
 
-def _loader(tasks: list[PlannedTask], project: Path, reporter: Reporter, jobs: int):
+def _loader(tasks: list[PlannedTask], project: Path, reporter: Reporter, jobs: int, cache: Any = None):
     from doit.cmd_base import TaskLoader2
     from doit.loader import generate_tasks
 
@@ -185,7 +188,7 @@ def _loader(tasks: list[PlannedTask], project: Path, reporter: Reporter, jobs: i
         def load_tasks(self, cmd, pos_args):
             out = []
             for task in tasks:
-                out.extend(generate_tasks(task.name, to_doit(task)))
+                out.extend(generate_tasks(task.name, to_doit(task, cache)))
             return out
 
     return Loader()
@@ -234,9 +237,15 @@ def _hint(line: str) -> str:
 
 
 def run_tasks(
-    tasks: list[PlannedTask], project: Path, *, jobs: int = 1, stream: IO[str] | None = None
+    tasks: list[PlannedTask],
+    project: Path,
+    *,
+    jobs: int = 1,
+    stream: IO[str] | None = None,
+    cache: Any = None,
 ) -> BuildReport:
-    """Bring every task up to date; return what happened to each."""
+    """Bring every task up to date, through the shared ``cache`` (an engine.config.CacheConfig)
+    if given; return what happened to each."""
     from doit.doit_cmd import DoitMain
 
     stream = stream or sys.stderr
@@ -253,7 +262,7 @@ def run_tasks(
         # disk): keep what it prints, and say it in one line instead.
         said = io.StringIO()
         with contextlib.redirect_stderr(said):
-            code = DoitMain(_loader(tasks, project, reporter, jobs), config_filenames=()).run(["run"])
+            code = DoitMain(_loader(tasks, project, reporter, jobs, cache), config_filenames=()).run(["run"])
         if code == 3:
             last = [line for line in said.getvalue().splitlines() if line.strip()][-1:] or ["(no message)"]
             raise TactileError(f"the build could not finish: {last[0]}{_hint(last[0])}")
