@@ -118,11 +118,15 @@ class StageCache:
         if entry is None:
             return None
         try:
-            files = [(name, self.blob(sha, size)) for name, sha, size in entry.files]
+            files = self.fetch(entry)
         except Miss:
             return None
         self.store.touch(f"ac/{key}.json")
         return entry, files
+
+    def fetch(self, entry: Entry) -> list[tuple[str, bytes]]:
+        """The verified bytes of an entry's files; :class:`Miss` if a blob is gone or damaged."""
+        return [(name, self.blob(sha, size)) for name, sha, size in entry.files]
 
     # -- writing --------------------------------------------------------------------------------------
     def publish(
@@ -142,7 +146,8 @@ class StageCache:
                 raise ValueError(problem)
         listed = tuple((name, sha256(data), len(data)) for name, data in files)
         for (_, sha, _), (_, data) in zip(listed, files, strict=True):
-            self.store.create(f"cas/{sha}", self._encode(data))
+            if not self.store.exists(f"cas/{sha}"):  # blobs are shared: most are there already
+                self.store.create(f"cas/{sha}", self._encode(data))
         mine = Entry(key, stage, task, listed, tuple(remarks), seconds)
         text = (json.dumps(mine.as_json(), indent=1, sort_keys=True) + "\n").encode()
         for _ in range(2):

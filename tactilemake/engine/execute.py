@@ -164,7 +164,7 @@ class _Shared:
         self, out: Path, written: list[Path], remarks: list[tuple[str, str]], record: Any
     ) -> list[Path]:
         """Publish the result (if this build may write); return the files the task now has."""
-        from tactilemake.engine.cache import output_problem, sha256
+        from tactilemake.engine.cache import Miss, output_problem, sha256
 
         own = list(remarks)  # what the stage said, published with its result
         remarks.extend(self.said)
@@ -181,7 +181,10 @@ class _Shared:
             if entry.files == mine:
                 self.status = "published"
                 return written
-            hit = self.cache.lookup(self.key)
+            try:
+                theirs: list[tuple[str, bytes]] | None = self.cache.fetch(entry)
+            except Miss:
+                theirs = None
         except Exception as exc:
             self._trouble("written", exc)
             remarks.append(self.said[-1])
@@ -195,9 +198,9 @@ class _Shared:
                 "as every machine does (run tactilemake verify-determinism)",
             )
         )
-        if hit is None:
+        if theirs is None:  # its blobs are gone: keep this build's files
             return written
-        taken = _take(out, hit[1], record)
+        taken = _take(out, theirs, record)
         for stale in set(written) - set(taken):
             stale.unlink(missing_ok=True)
         return taken
