@@ -163,11 +163,11 @@ def test_other_bytes_for_a_key_are_reported_and_the_cached_ones_taken(warm, tmp_
     assert json.loads(path.read_text())["files"] == entry["files"]  # the first writer's entry stays
 
 
-def _race_child(url: str, data: bytes, barrier: Any, out: Path) -> None:
-    """Publish 20 keys, each at the moment the other process publishes it, with other bytes."""
-    cache = StageCache(CacheConfig(url))
+def _race_child(url: str, data: bytes, barrier: Any, out: Path, options: dict | None, count: int) -> None:
+    """Publish ``count`` keys, each at the moment the other process publishes it, with other bytes."""
+    cache = StageCache(CacheConfig(url, storage_options=options or {}))
     got = []
-    for i in range(20):
+    for i in range(count):
         barrier.wait()
         entry = cache.publish(f"{i:064x}", "stage", "t:stage", [("x.json", data)], [], 0.0)
         got.append(entry.files[0][1])
@@ -177,21 +177,29 @@ def _race_child(url: str, data: bytes, barrier: Any, out: Path) -> None:
 _RACE = {"a": b'{"from": "a"}', "b": b'{"from": "b"}'}
 
 
-def test_two_processes_publishing_one_key_agree_on_the_first(tmp_path):
-    ctx = multiprocessing.get_context("fork")
+def race(
+    tmp_path: Path, url: str, options: dict | None = None, method: str = "fork", count: int = 20
+) -> list[str]:
+    """Two processes publish the same ``count`` keys at once, with other bytes; the sha256s that won."""
+    ctx = multiprocessing.get_context(method)
     barrier = ctx.Barrier(2)
-    url = str(tmp_path / "cache")
     procs = [
-        ctx.Process(target=_race_child, args=(url, _RACE[n], barrier, tmp_path / f"{n}.json")) for n in "ab"
+        ctx.Process(target=_race_child, args=(url, _RACE[n], barrier, tmp_path / f"{n}.json", options, count))
+        for n in "ab"
     ]
     for p in procs:
         p.start()
     for p in procs:
-        p.join(60)
+        p.join(120)
         assert p.exitcode == 0
     seen_a = json.loads((tmp_path / "a.json").read_text())
     seen_b = json.loads((tmp_path / "b.json").read_text())
     assert seen_a == seen_b  # every key: both processes hold the one entry that won
+    return seen_a
+
+
+def test_two_processes_publishing_one_key_agree_on_the_first(tmp_path):
+    seen_a = race(tmp_path, str(tmp_path / "cache"))
     for i, sha in enumerate(seen_a):
         entry = Entry.parse((tmp_path / "cache" / "ac" / f"{i:064x}.json").read_bytes(), f"{i:064x}")
         assert entry is not None and entry.files[0][1] == sha
