@@ -49,6 +49,11 @@ def _tree(root: Path) -> dict[str, str]:
     return {str(p.relative_to(root)): file_digest(p) for p in sorted(root.rglob("*")) if p.is_file()}
 
 
+def differences(a: dict[str, str], b: dict[str, str]) -> list[str]:
+    """The files (relative path -> sha256 in each build) whose bytes differ or that one build lacks."""
+    return sorted(name for name in set(a) | set(b) if a.get(name) != b.get(name))
+
+
 def verify(project: Path, specs: list[Any], tasks: list[Any], *, sample: int, stream: IO[str]) -> Verdict:
     verdict = Verdict()
     with tempfile.TemporaryDirectory(prefix="tactilemake-determinism-") as tmp:
@@ -85,13 +90,11 @@ def verify(project: Path, specs: list[Any], tasks: list[Any], *, sample: int, st
                 trees.append(_tree(paths.spec_dir(root, spec.name)))
             verdict.specs.append(spec.shown)
             a, b = trees
+            differ = differences(a, b)
             verdict.files += len(set(a) | set(b))
-            for name in sorted(set(a) | set(b)):
-                if a.get(name) != b.get(name):
-                    verdict.differ.append(f"{spec.shown}: out/{spec.name}/{name}")
+            verdict.differ += [f"{spec.shown}: out/{spec.name}/{name}" for name in differ]
             stream.write(
-                f"{spec.shown}: {len(set(a) | set(b))} files, "
-                + ("identical\n" if all(a.get(n) == b.get(n) for n in set(a) | set(b)) else "DIFFERENT\n")
+                f"{spec.shown}: {len(set(a) | set(b))} files, {'DIFFERENT' if differ else 'identical'}\n"
             )
             stream.flush()
     return verdict
