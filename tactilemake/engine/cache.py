@@ -258,7 +258,7 @@ def stage_cache(config: CacheConfig) -> StageCache:
 
     from tactilemake.core.digest import digest
 
-    ident = digest(asdict(config))
+    ident = digest([os.getpid(), asdict(config)])  # per process, as engine.store opens them
     if ident not in _CACHES:
         _CACHES[ident] = StageCache(config)
     return _CACHES[ident]

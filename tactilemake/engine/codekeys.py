@@ -33,8 +33,10 @@ def _file_of(module: str) -> Path | None:
     return None
 
 
-def _imports(module: str, path: Path) -> set[str]:
-    """Modules ``module`` imports, anywhere in its file (relative imports resolved)."""
+@cache
+def _imports(module: str, path: Path) -> frozenset[str]:
+    """Modules ``module`` imports, anywhere in its file (relative imports resolved). Parsed once
+    per process: every stage's closure shares most of its modules."""
     tree = ast.parse(_source(path), filename=str(path))
     package = module if path.name == "__init__.py" else module.rpartition(".")[0]
     found: set[str] = set()
@@ -55,7 +57,7 @@ def _imports(module: str, path: Path) -> set[str]:
     for name in list(found):
         parts = name.split(".")
         found.update(".".join(parts[:i]) for i in range(1, len(parts)))
-    return found
+    return frozenset(found)
 
 
 @cache

@@ -160,14 +160,15 @@ class FsspecStore:
         pass  # object stores keep their own lifecycle rules (expire unused objects there)
 
 
-_OPEN: dict[tuple[str, str], Store] = {}
+_OPEN: dict[tuple[int, str, str], Store] = {}
 
 
 def open_store(url: str, storage_options: dict[str, Any] | None = None) -> Store:
-    """The store at ``url`` (a local folder if it has no scheme); one per process and URL."""
+    """The store at ``url`` (a local folder if it has no scheme); one per process and URL (a
+    forked worker opens its own: an fsspec file system's event loop belongs to its process)."""
     from tactilemake.core.digest import digest
 
-    ident = (url, digest(storage_options or {}))
+    ident = (os.getpid(), url, digest(storage_options or {}))
     if ident not in _OPEN:
         _OPEN[ident] = LocalStore(url) if "://" not in url else FsspecStore(url, storage_options or {})
     return _OPEN[ident]

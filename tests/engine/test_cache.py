@@ -27,8 +27,8 @@ def configure(root: Path, url: Path | str, *, write: bool = True, extra: str = "
     )
 
 
-def build(root: Path, **options) -> dict[str, str]:
-    report = api.build(root, stream=io.StringIO(), **options)
+def build(root: Path, targets: list[str] | None = None, **options) -> dict[str, str]:
+    report = api.build(root, targets or [], stream=io.StringIO(), **options)
     assert report.ok, [t.message for t in report.tasks if t.message]
     return {t.name: t.status for t in report.tasks}
 

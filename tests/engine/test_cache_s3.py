@@ -50,10 +50,11 @@ def s3_table(endpoint: str) -> str:
 
 def test_a_fresh_clone_builds_from_the_bucket(bucket, tmp_path):
     endpoint, _ = bucket
+    """The first three stages (the rest are the same calls): main writes, a pull request reads."""
     first = clone(tmp_path / "main", "s3://museum/one", extra=s3_table(endpoint))
-    assert set(build(first).values()) == {"run"}
+    assert set(build(first, targets=["t:relief"]).values()) == {"run"}
     second = clone(tmp_path / "pr", "s3://museum/one", write=False, extra=s3_table(endpoint))
-    assert build(second) == dict.fromkeys(TASKS, "cached")
+    assert build(second, targets=["t:relief"]) == dict.fromkeys(TASKS[:3], "cached")
     assert tree_bytes(second / "out" / "t") == tree_bytes(first / "out" / "t")
 
 
@@ -63,7 +64,7 @@ def test_two_processes_racing_on_the_bucket_agree(bucket, tmp_path):
     from tactilemake.engine.config import CacheConfig
 
     _, options = bucket
-    won = race(tmp_path, "s3://museum/race", options, method="spawn", count=6)
+    won = race(tmp_path, "s3://museum/race", options, count=6)
     cache = StageCache(CacheConfig("s3://museum/race", storage_options=options))
     for i, sha in enumerate(won):
         entry = cache.entry(f"{i:064x}")

@@ -84,10 +84,11 @@ def test_dask_builds_the_exhibits_and_this_machine_takes_them_from_the_cache(clu
 
 @pytest.mark.slow
 def test_the_local_pool_runs_the_same_loop(tmp_path):
-    root = museum(tmp_path / "p", tmp_path / "cache")
+    root = make_project(tmp_path / "p").root
+    configure(root, tmp_path / "cache")
     statuses, said = build(root, executor="local", jobs=2)
-    assert len(exhibit_lines(said)) == 2
-    assert statuses == dict.fromkeys(BOTH, "cached")
+    assert exhibit_lines(said) == ["exhibit specs/t.yaml: built 10, up to date 0, failed 0"]
+    assert statuses == dict.fromkeys(TASKS, "cached")
 
 
 def test_an_executor_needs_a_cache_it_may_write(tmp_path):

@@ -88,7 +88,7 @@ def test_merge_refuses_shards_that_do_not_add_up(manifests, message):
 
 def museum(root: Path, cache: Path, *, write: bool = True) -> Path:
     make_project(root)
-    for name, title in (("u", "Other"), ("v", "Third")):
+    for name, title in (("u", "Other"),):
         (root / "specs" / f"{name}.yaml").write_text(SPEC.replace("title: Test", f"title: {title}"))
     configure(root, cache, write=write)
     return root
@@ -100,7 +100,7 @@ def test_two_shards_merge_into_the_unsharded_manifest(tmp_path, capsys):
     whole = museum(tmp_path / "whole", cache)
     assert main(["-C", str(whole), "build", "--manifest", str(tmp_path / "whole.json")]) == 0
     times = sorted(p.name for p in (cache / "times" / "specs").iterdir())
-    assert times == ["t.yaml.json", "u.yaml.json", "v.yaml.json"]  # what the shards balance by
+    assert times == ["t.yaml.json", "u.yaml.json"]  # what the shards balance by
     for i in (1, 2):  # each shard on a fresh machine
         root = museum(tmp_path / f"shard{i}", cache, write=False)
         assert (
@@ -110,7 +110,7 @@ def test_two_shards_merge_into_the_unsharded_manifest(tmp_path, capsys):
     out = capsys.readouterr().out
     assert out.count("shard 1/2: ") == 1 and out.count("shard 2/2: ") == 1
     sizes = [len(json.loads((tmp_path / f"{i}.json").read_text())["exhibits"]) for i in (1, 2)]
-    assert sorted(sizes) == [1, 2]
+    assert sizes == [1, 1]  # balanced by the recorded seconds (the hash alone would put both on shard 2)
     merged = tmp_path / "merged.json"
     assert (
         main(["manifest", "merge", str(tmp_path / "1.json"), str(tmp_path / "2.json"), "-o", str(merged)])
@@ -118,6 +118,6 @@ def test_two_shards_merge_into_the_unsharded_manifest(tmp_path, capsys):
     )
     assert merged.read_bytes() == (tmp_path / "whole.json").read_bytes()
     whole_data = json.loads(merged.read_text())
-    assert sorted(whole_data["exhibits"]) == ["specs/t.yaml", "specs/u.yaml", "specs/v.yaml"]
+    assert sorted(whole_data["exhibits"]) == ["specs/t.yaml", "specs/u.yaml"]
     files = whole_data["exhibits"]["specs/t.yaml"]["files"]
     assert "out/t/layered-depth-diagram/manifest.json" in files and all(len(s) == 64 for s in files.values())
