@@ -225,27 +225,6 @@ def output_problem(name: str, data: bytes) -> str:
             np.load(io.BytesIO(data), allow_pickle=False)
         except (ValueError, OSError, EOFError) as exc:
             return f"{name} is not a readable .npy array ({exc})"
-    elif suffix == "stl":
-        return _stl_problem(name, data)
-    return ""
-
-
-def _stl_problem(name: str, data: bytes) -> str:
-    """A binary STL must hold exactly its triangles, with finite coordinates; an ASCII one must
-    begin with ``solid`` and end with ``endsolid``."""
-    import numpy as np
-
-    if data[:5] == b"solid" and b"facet" in data[:1024]:
-        return "" if data.rstrip().splitlines()[-1].startswith(b"endsolid") else f"{name} is a truncated STL"
-    if len(data) < 84:
-        return f"{name} is not an STL file (too short)"
-    count = int.from_bytes(data[80:84], "little")
-    if len(data) != 84 + 50 * count:
-        return f"{name} is not a complete STL file ({count} triangles need {84 + 50 * count} bytes)"
-    rows = np.frombuffer(data, dtype=np.uint8, offset=84).reshape(count, 50)
-    coords = rows[:, :48].copy().view("<f4")
-    if not np.isfinite(coords).all():
-        return f"{name} holds coordinates that are not finite"
     return ""
 
 

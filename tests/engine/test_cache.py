@@ -212,12 +212,10 @@ def test_published_files_are_checked():
     assert output_problem("x.npy", b"\x93NUMPY\x01\x00v\x00{'descr'").startswith(
         "x.npy is not a readable .npy"
     )
+    # STL and 3MF through io.verify, as when a stage writes them
     header, triangle = b"\0" * 80 + (2).to_bytes(4, "little"), b"\0" * 50
-    assert output_problem("x.stl", header + triangle) == (
-        "x.stl is not a complete STL file (2 triangles need 184 bytes)"
-    )
+    assert output_problem("x.stl", header + triangle) == "x.stl: 2 triangles announced, 50 bytes of them"
     assert output_problem("x.stl", header + triangle * 2) == ""
-    assert output_problem("x.stl", b"solid x\nfacet normal 0 0 1\n") == "x.stl is a truncated STL"
 
 
 def test_compressed_blobs_hold_the_digest_of_their_bytes(tmp_path):
