@@ -31,6 +31,23 @@ class DepthView(Artifact):
     right: tuple[float, float, float]  # the image's +x, object coordinates
     up: tuple[float, float, float]  # the image's +y
     depth_mm: float  # the object's extent along the view (the largest height possible)
+    #: Image (x, y) of sample (rows - 1, 0), along ``right`` and ``up``, in object mm.
+    origin_mm: tuple[float, float] = (0.0, 0.0)
+    #: Coordinate along ``direction`` of the object's farthest point, where heights are 0.
+    far_mm: float = 0.0
+
+    def points_mm(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+        """(n, 3) object coordinates, mm, of the surface seen at samples (rows[i], cols[i])."""
+        r, c = np.asarray(rows), np.asarray(cols)
+        n = self.height_mm.shape[0]
+        x = self.origin_mm[0] + c * self.pixel_mm
+        y = self.origin_mm[1] + (n - 1 - r) * self.pixel_mm
+        along = self.far_mm - self.height_mm[r, c].astype(np.float64)
+        return (
+            x[:, None] * np.asarray(self.right)
+            + y[:, None] * np.asarray(self.up)
+            + along[:, None] * np.asarray(self.direction)
+        )
 
     @property
     def covered(self) -> np.ndarray:
@@ -45,6 +62,8 @@ class DepthView(Artifact):
             "right": list(self.right),
             "up": list(self.up),
             "depth_mm": self.depth_mm,
+            "origin_mm": list(self.origin_mm),
+            "far_mm": self.far_mm,
         }
 
     @classmethod
@@ -62,4 +81,6 @@ class DepthView(Artifact):
             vec("right"),
             vec("up"),
             float(data["depth_mm"]),
+            (float(data["origin_mm"][0]), float(data["origin_mm"][1])),
+            float(data["far_mm"]),
         )

@@ -71,7 +71,19 @@ def run(ctx: TaskContext, params: Params, obj: PartedObject) -> DepthView:
     height = np.where(covered, view.height_mm, 0.0).astype(np.float32)
     right, up, fwd = (_vec(a) for a in view.frame)
     p = vertices @ np.asarray(fwd)
-    return DepthView(height, part, params.pixel_mm, obj.names, fwd, right, up, float(p.max() - p.min()))
+    x0, y0 = view.origin_mm
+    return DepthView(
+        height,
+        part,
+        params.pixel_mm,
+        obj.names,
+        fwd,
+        right,
+        up,
+        float(p.max() - p.min()),
+        (round(x0, 9) + 0.0, round(y0, 9) + 0.0),
+        round(float(p.max()), 9) + 0.0,
+    )
 
 
 def _vec(a: Any) -> tuple[float, float, float]:
