@@ -161,7 +161,11 @@ def read_ply(path: Path) -> tuple[np.ndarray, np.ndarray]:
     import trimesh
 
     mesh: Any = trimesh.load(path, file_type="ply", force="mesh", process=False)
-    return np.asarray(mesh.vertices, dtype=np.float64), np.asarray(mesh.faces, dtype=np.int64).reshape(-1, 3)
+    vertices = np.asarray(getattr(mesh, "vertices", np.zeros((0, 3))), dtype=np.float64).reshape(-1, 3)
+    faces = getattr(mesh, "faces", None)  # a point cloud has none: its part is dropped as empty
+    return vertices, np.asarray(faces if faces is not None else np.zeros((0, 3)), dtype=np.int64).reshape(
+        -1, 3
+    )
 
 
 _NS = "{http://schemas.microsoft.com/3dmanufacturing/core/2015/02}"

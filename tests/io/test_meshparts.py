@@ -170,6 +170,10 @@ def test_ply(tmp_path):
     (part,) = read_parts(tmp_path / "box.ply")
     assert part.name == "box" and len(part.faces) == 12
     np.testing.assert_allclose(part.vertices.max(axis=0), [0.5, 1, 1.5])
+    cloud = trimesh.PointCloud(np.eye(3))
+    (tmp_path / "cloud.ply").write_bytes(cloud.export(file_type="ply"))
+    (part,) = read_parts(tmp_path / "cloud.ply")
+    assert part.faces.shape == (0, 3)  # no surface: the parts stage drops it, or says "no triangles"
 
 
 MODEL = """<?xml version="1.0" encoding="UTF-8"?>
