@@ -18,7 +18,8 @@ from tactilemake.recipes import load_recipes
 from tactilemake.speclang.areas import Area
 
 TOP_KEYS = (
-    "areas, artist, depth, name, outputs, painting, pixel_mm, planes, source, textures, title, width_mm, year"
+    "areas, artist, corrections, depth, name, outputs, painting, pixel_mm, planes, source, textures, title, "
+    "width_mm, year"
 )
 LDD = load_recipes().recipes["layered-depth-diagram"]
 KINDS = ", ".join(sorted(load_recipes().recipes))
