@@ -40,3 +40,4 @@ source:
   size_mm: 200
 outputs:
   - kind: bas-relief
+  - kind: tactile-line-drawing

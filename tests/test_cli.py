@@ -17,7 +17,10 @@ from tactilemake import cli as cli_module
 from tactilemake.recipes import load_recipes
 from tactilemake.speclang.areas import Area
 
-TOP_KEYS = "areas, artist, depth, name, outputs, pixel_mm, source, title, width_mm, year"
+TOP_KEYS = (
+    "areas, artist, depth, name, outputs, painting, part_order, pixel_mm, planes, source, textures, title, "
+    "width_mm, year"
+)
 LDD = load_recipes().recipes["layered-depth-diagram"]
 OUTPUT_KEYS = ", ".join(sorted({"kind", "name", *LDD.parameter_names()}))
 AREA_KEYS = ", ".join(sorted(Area.model_fields))
@@ -104,7 +107,9 @@ LOAD_ERRORS = [
         "unknown-output-kind",
         "kind: layered-depth-diagram",
         "kind: relief",
-        "specs/t.yaml:13: outputs[0]: unknown output kind 'relief' (known: bas-relief, layered-depth-diagram)",
+        "specs/t.yaml:13: outputs[0]: unknown output kind 'relief' (known: bas-relief, "
+        "flat-layered-bas-relief, layered-depth-diagram, tactile-line-drawing, tactile-outline, "
+        "texturised-pattern)",
     ),
     (
         "no-pixel-size",

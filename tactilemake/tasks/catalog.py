@@ -38,6 +38,8 @@ MODULES = (
     "tactilemake.tasks.pattern_relief",
     "tactilemake.tasks.pattern_paper",
     "tactilemake.tasks.planes",
+    "tactilemake.tasks.line_drawing",
+    "tactilemake.tasks.drawing_paper",
 )
 ENTRY_POINTS = "tactilemake.stages"
 

@@ -1,0 +1,101 @@
+"""Stage ``line-drawing``: the part-segmented object -> its tactile line drawing on one page
+(Panotopoulou et al. 2020): each part from its own camera, composed at its connections, textured
+with its flattened cross sections, outlined, the parts apart by a gap (``core.drawing``)."""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+from tactilemake.core.drawing import TactileDrawing
+from tactilemake.core.errors import InputProblem
+from tactilemake.core.parts import PartedObject
+from tactilemake.speclang.model import PositiveMM, StageParams, at_least, at_most
+from tactilemake.tasks.base import TaskContext
+from tactilemake.tasks.drawing_params import (
+    PART_ORDER_FIELD,
+    GapMM,
+    LineMM,
+    MarginMM,
+    Page,
+    check_part_order,
+)
+
+NAME = "line-drawing"
+DOC = "part meshes -> multi-projection tactile line drawing with cross-section textures, on a page"
+READS = (PartedObject,)
+MAKES = TactileDrawing
+SPEC_FIELDS = {"part_order": PART_ORDER_FIELD}
+
+
+class Params(StageParams):
+    #: Paper: a4, letter or braille (11 x 11.5 in); turned to landscape where the drawing fits larger.
+    page: Page = "a4"
+    #: Free border around the drawing.
+    margin_mm: MarginMM = 15.0
+    #: Width of the raised outline around each part.
+    outline_mm: LineMM = 1.0
+    #: Flat paper between the raised lines of two parts (the part behind is cut back).
+    gap_mm: GapMM = 3.0
+    #: Width of a cross-section texture line.
+    line_mm: LineMM = 0.5
+    #: Distance between neighbouring cross sections along a part's skeleton, on the page.
+    section_spacing_mm: Annotated[PositiveMM, at_least(2.5), at_most(50.0)] = 5.0
+    #: Least free space between two texture lines (BANA: 2-3 mm).
+    texture_gap_mm: Annotated[PositiveMM, at_least(2.5), at_most(20.0)] = 2.5
+    #: Surfaces of two parts closer than this touch (object mm); default 1 % of the object's size.
+    contact_mm: Annotated[PositiveMM, at_most(1000.0)] | None = None
+
+
+def values(spec: Any) -> dict[str, Any]:
+    m = spec.model
+    return {"title": m.title, "part_order": m.part_order}
+
+
+check = check_part_order
+
+
+def run(ctx: TaskContext, params: Params, obj: PartedObject) -> TactileDrawing:
+    from tactilemake.stages.line_drawing import draw_parts, measures
+
+    names = list(obj.names)
+    order = ctx.values["part_order"]
+    try:
+        drawing = draw_parts(
+            names,
+            [obj.part(n) for n in names],
+            page=params.page,
+            margin_mm=params.margin_mm,
+            outline_mm=params.outline_mm,
+            gap_mm=params.gap_mm,
+            line_mm=params.line_mm,
+            section_spacing_mm=params.section_spacing_mm,
+            texture_gap_mm=params.texture_gap_mm,
+            contact_mm=params.contact_mm,
+            order=order,
+        )
+    except ValueError as exc:
+        if order is not None and "part" in str(exc):
+            raise InputProblem(f"part_order: {exc}") from None
+        raise
+    figures = measures(drawing, gap_mm=params.gap_mm, texture_gap_mm=params.texture_gap_mm)
+    for text in drawing.notes:
+        ctx.note(text)
+    low = figures["below_goal"]["visible_outline"]
+    if low:
+        ctx.note(
+            f"{len(low)} part(s) keep less than 90 % of their outline where parts in front cover them: "
+            + ", ".join(f"{n} ({figures['parts'][n]['visible_outline_fraction']:.0%})" for n in low)
+            + "; part_order changes the layering"
+        )
+    shapes = []
+    for p in drawing.parts:
+        shapes.append((f"{p.name}-outline", p.outline))
+        shapes.append((f"{p.name}-texture", p.texture))
+    title = ctx.values["title"]
+    return TactileDrawing.from_geometry(
+        drawing.page_mm,
+        shapes,
+        [],
+        f"{title}: tactile line drawing, {len(names)} parts, each from its own view, cross-section textures",
+        figures,
+    )
