@@ -41,3 +41,4 @@ source:
 outputs:
   - kind: bas-relief
   - kind: tactile-line-drawing
+  - kind: bana-views

@@ -20,3 +20,5 @@ source:
 outputs:
   - kind: bas-relief
     view: front
+  - kind: bana-views
+  - kind: tactile-line-drawing

@@ -24,3 +24,5 @@ source:
   size_mm: 200
 outputs:
   - kind: bas-relief
+  - kind: bana-views
+  - kind: tactile-line-drawing

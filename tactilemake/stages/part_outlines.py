@@ -39,6 +39,7 @@ def outlines_and_gaps(
     outline_mm: float,
     gap_mm: float,
     line_mm: float,
+    fills: list[Any] | None = None,
 ) -> list[PartInk]:
     """Raised outline and texture of every part.
 
@@ -48,6 +49,7 @@ def outlines_and_gaps(
     textures : per part, centre lines of its texture lines (shapely lines), page mm
     order : part indices, farthest first (the last is in front of all)
     outline_mm, gap_mm, line_mm : outline width, gap between parts, texture line width
+    fills : per part, raised texture shapes already at their width (a pattern), or None
     """
     import shapely
 
@@ -62,6 +64,8 @@ def outlines_and_gaps(
         outline = edge.buffer(outline_mm / 2, quad_segs=8)
         lines = [t.difference(zone) if not zone.is_empty else t for t in textures[k]]
         texture = shapely.union_all([t.buffer(line_mm / 2, quad_segs=8) for t in lines if not t.is_empty])
+        if fills is not None and fills[k] is not None:
+            texture = shapely.union(texture, fills[k])
         if not zone.is_empty:
             outline = outline.difference(zone)
             texture = texture.difference(zone)

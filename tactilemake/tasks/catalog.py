@@ -40,6 +40,7 @@ MODULES = (
     "tactilemake.tasks.planes",
     "tactilemake.tasks.line_drawing",
     "tactilemake.tasks.drawing_paper",
+    "tactilemake.tasks.bana_views",
 )
 ENTRY_POINTS = "tactilemake.stages"
 

@@ -1,0 +1,23 @@
+# The BANA-style baseline of Panotopoulou et al. (2020, 3.2 and 5): the object in its front and
+# side views on one page, each part filled with one of five standard textures, outlined, the parts
+# apart by a gap, the views labelled in print and braille. See docs/line-drawings.md.
+name: bana-views
+description: Front and side views with a standard texture per part (BANA-style), for swell paper
+sources: [mesh, cad]
+stages:
+  - stage: parts
+    params:
+      tolerance_mm: 0.05
+      angular_tolerance_deg: 5
+  - stage: bana-views
+    params:
+      page: a4                   # a4, letter or braille (11 x 11.5 in)
+      margin_mm: 15
+      outline_mm: 1.0
+      gap_mm: 3.0
+      textures: [dots, lines_45, grid, basket, waves]
+      texture_clearance_mm: 1.5  # free space between a part's outline and its texture
+  - stage: drawing-paper
+    format: svg+pdf
+    params:
+      preview_px: 1200
