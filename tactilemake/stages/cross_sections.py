@@ -27,6 +27,10 @@ from typing import Any
 import numpy as np
 
 
+#: Grid of the union of a section's loops (page mm).
+GRID_MM = 1e-3
+
+
 def flatten_rotation(normal: np.ndarray, view_direction: np.ndarray) -> np.ndarray:
     """(3, 3) rotation turning ``normal`` onto ``-view_direction`` about ``d_P x n``.
 
@@ -101,7 +105,9 @@ def flattened_section(
     centre = shapely.points(project(np.asarray(point)[None])[0])
     polys = [p for p in shapely.get_parts(shapely.polygonize(shapely.get_parts(lines))) if p.area > 0]
     if polys:
-        whole = shapely.union_all(polys)
+        # A mesh that passes through itself (a real model's overlapping shells) cuts into loops
+        # that cross: repair them, and unite on a 1 micrometre grid (snap rounding never fails).
+        whole = shapely.union_all(shapely.make_valid(np.array(polys, dtype=object)), grid_size=GRID_MM)
     else:  # an open surface: what its cut encloses, as its hull
         whole = shapely.convex_hull(lines)
         if whole.geom_type != "Polygon" or whole.area <= 0:

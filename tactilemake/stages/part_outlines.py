@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 #: Zones are polygons inscribed in their true round ends; grow them by this to stay outside.
-SLACK_MM = 0.02
+SLACK_MM = 0.05
 
 
 @dataclass(frozen=True)
@@ -70,7 +70,7 @@ def outlines_and_gaps(
             outline = outline.difference(zone)
             texture = texture.difference(zone)
         ink[k] = PartInk(outline, texture, lines, kept_edge.length / total if total > 0 else 0.0)
-        zone = shapely.union(zone, sil.buffer(outline_mm / 2 + gap_mm + SLACK_MM, quad_segs=8))
+        zone = shapely.union(zone, sil.buffer(outline_mm / 2 + gap_mm + SLACK_MM, quad_segs=16))
     return [i for i in ink if i is not None]
 
 
