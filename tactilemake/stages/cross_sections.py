@@ -26,7 +26,6 @@ from typing import Any
 
 import numpy as np
 
-
 #: Grid of the union of a section's loops (page mm).
 GRID_MM = 1e-3
 
@@ -146,7 +145,8 @@ def section_lines(fills: list[Any], *, gap_mm: float, line_mm: float) -> list[An
         if not cover.is_empty:
             line = line.difference(cover)
         out[k] = line
-        cover = shapely.union(cover, fill.buffer(reach + 0.01, quad_segs=8))
+        # Grown a little past the reach: the buffer's chords cut inside its true round ends.
+        cover = shapely.union(cover, fill.buffer(reach + 0.03, quad_segs=16))
     return out
 
 

@@ -25,7 +25,8 @@ GRID_MM = 1e-4
 
 
 def contour_edges(xy: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """(k, 2) vertex index pairs of the contour edges of projected points ``xy`` (n, 2)."""
+    """(k, 2) vertex index pairs of the contour edges of projected points ``xy`` (n, 2); the
+    triangles must not be seen edge-on."""
     f = np.asarray(faces, dtype=np.int64)
     e = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])  # (3m, 2)
     opp = np.concatenate([f[:, 2], f[:, 0], f[:, 1]])
@@ -40,12 +41,10 @@ def contour_edges(xy: np.ndarray, faces: np.ndarray) -> np.ndarray:
     extent = float(np.ptp(xy, axis=0).max()) if len(xy) else 0.0
     side = np.where(np.abs(cross) <= FLAT * extent * extent, 0.0, np.sign(cross))
     # Per unique edge: the sum and the count of its triangles' sides. Two triangles on opposite
-    # sides sum to 0; on one side (a fold) to +-2; a flat (edge-on) triangle gives 0 and counts.
+    # sides sum to 0; on one side (a fold) to +-2; an edge of one triangle is a border.
     total = np.zeros(len(uniq))
     np.add.at(total, inverse, side)
-    flat = np.zeros(len(uniq), dtype=np.int64)
-    np.add.at(flat, inverse, (side == 0).astype(np.int64))
-    keep = (counts != 2) | (np.abs(total) == 2) | (flat > 0)
+    keep = (counts != 2) | (np.abs(total) == 2)
     return uniq[keep]
 
 
@@ -73,7 +72,10 @@ def silhouette(xy: np.ndarray, faces: np.ndarray) -> Any:
     solid_mask = np.abs(a2) > FLAT * extent * extent
     if not solid_mask.any():
         return shapely.Polygon()
-    edges = contour_edges(xy, f)
+    # Triangles seen edge-on cover nothing: the silhouette is that of the others, whose borders
+    # with them become border edges (keeping them would node thousands of collinear edges: a
+    # cylinder's side seen end-on).
+    edges = contour_edges(xy, f[solid_mask])
     segments = shapely.linestrings(xy[edges])
     noded = shapely.union_all(segments)
     faces_2d = shapely.get_parts(shapely.polygonize(shapely.get_parts(noded)))
