@@ -107,7 +107,7 @@ LOAD_ERRORS = [
         "unknown-output-kind",
         "kind: layered-depth-diagram",
         "kind: relief",
-        "specs/t.yaml:13: outputs[0]: unknown output kind 'relief' (known: bas-relief, bana-views, "
+        "specs/t.yaml:13: outputs[0]: unknown output kind 'relief' (known: bana-views, bas-relief, "
         "flat-layered-bas-relief, layered-depth-diagram, tactile-line-drawing, tactile-outline, "
         "texturised-pattern)",
     ),
