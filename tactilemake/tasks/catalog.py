@@ -45,6 +45,9 @@ MODULES = (
     "tactilemake.tasks.planes",
     "tactilemake.tasks.cam",
     "tactilemake.tasks.gcode",
+    "tactilemake.tasks.line_drawing",
+    "tactilemake.tasks.drawing_paper",
+    "tactilemake.tasks.bana_views",
 )
 ENTRY_POINTS = "tactilemake.stages"
 
