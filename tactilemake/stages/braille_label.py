@@ -1,27 +1,24 @@
-"""Braille labels as raised dots: text to UEB cells (``core.braille``), cells to dot discs at the
-standard sizes of swell-paper braille (BANA: dots 1.5 mm across, 2.5 mm apart within a cell,
-cells 6.2 mm apart)."""
+"""Braille labels as raised dots on swell paper: text to UEB cells (``core.braille``), cells to
+dot discs placed by :mod:`tactilemake.stages.braille_cells` at swell paper's dot size (1.5 mm
+across; 2.5 mm apart within a cell, cells 6.2 mm apart)."""
 
 from __future__ import annotations
 
 from typing import Any
 
-from tactilemake.core.braille import dots_of, translate
+from tactilemake.core.braille import BLANK, translate
+from tactilemake.stages.braille_cells import Cells, dot_centres
 
-DOT_MM = 1.5
-DOT_PITCH_MM = 2.5
-CELL_PITCH_MM = 6.2
+#: Swell paper's braille: BANA pitches, dots a little wider than embossed ones.
+SWELL = Cells(dot_base_mm=1.5)
+DOT_MM = SWELL.dot_base_mm
 #: Height of a line of braille (three dot rows).
-LINE_MM = 2 * DOT_PITCH_MM + DOT_MM
-
-#: Dot positions in a cell, (column, row), for dots 1-6.
-_PLACE = {1: (0, 0), 2: (0, 1), 3: (0, 2), 4: (1, 0), 5: (1, 1), 6: (1, 2)}
+LINE_MM = SWELL.size([BLANK])[1]
 
 
 def braille_width_mm(text: str) -> float:
     """Width of ``text`` set in braille, from the first dot's left edge to the last's right edge."""
-    cells = translate(text)
-    return max(0, len(cells) - 1) * CELL_PITCH_MM + DOT_PITCH_MM + DOT_MM
+    return SWELL.size([translate(text) or BLANK])[0]
 
 
 def braille_dots(text: str, x_mm: float, y_mm: float) -> Any:
@@ -29,14 +26,7 @@ def braille_dots(text: str, x_mm: float, y_mm: float) -> Any:
     down, as one shapely MultiPolygon."""
     import shapely
 
-    r = DOT_MM / 2
-    centres = []
-    for k, ch in enumerate(translate(text)):
-        for d in dots_of(ch):
-            if d > 6:
-                continue
-            c, row = _PLACE[d]
-            centres.append((x_mm + r + k * CELL_PITCH_MM + c * DOT_PITCH_MM, y_mm + r + row * DOT_PITCH_MM))
-    if not centres:
+    centres = dot_centres([translate(text)], x_mm, y_mm, SWELL)
+    if not len(centres):
         return shapely.MultiPolygon()
-    return shapely.multipolygons(shapely.buffer(shapely.points(centres), r, quad_segs=8))
+    return shapely.multipolygons(shapely.buffer(shapely.points(centres), DOT_MM / 2, quad_segs=8))
