@@ -3,9 +3,10 @@ optionally with the painting it outlines, rasterised at ``pixel_mm`` (or to ``wi
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import Any
 
-from tactilemake.speclang.model import Frozen, Number, PositiveMM, at_least, at_most
+from tactilemake.speclang import rasterscale
+from tactilemake.speclang.model import Frozen
 
 KEY = "edges"
 DRAWING = "edges"
@@ -19,18 +20,8 @@ class Model(Frozen):
     image: str | None = None
 
 
-#: Bounds that keep the raster and every length derived from it finite and sane.
-SPEC_FIELDS = {
-    "width_mm": (Annotated[PositiveMM, at_most(10_000.0)] | None, None),
-    "pixel_mm": (Annotated[Number, at_least(0.01), at_most(10.0)] | None, None),
-}
-
-
-def check(spec: Any) -> list[tuple[tuple[str | int, ...], str]]:
-    """(location, message) of each problem."""
-    if spec.width_mm is None and spec.pixel_mm is None:
-        return [(("pixel_mm",), "give pixel_mm, width_mm or both")]
-    return []
+SPEC_FIELDS = rasterscale.SPEC_FIELDS
+check = rasterscale.check
 
 
 def values(spec: Any) -> dict[str, Any]:

@@ -12,7 +12,8 @@ from typing import Annotated, Any
 
 from pydantic import AfterValidator
 
-from tactilemake.speclang.model import Frozen, Number, PositiveMM, at_least, at_most
+from tactilemake.speclang import rasterscale
+from tactilemake.speclang.model import Frozen, Number
 
 KEY = "image"
 DRAWING = "image"
@@ -43,19 +44,8 @@ class Model(Frozen):
     contours_svg: str | None = None
 
 
-#: The very fields of an edge drawing (sources/edges.py), so a spec reads alike whatever its
-#: source; written out because a kind module must not import its package (an import cycle).
-SPEC_FIELDS = {
-    "width_mm": (Annotated[PositiveMM, at_most(10_000.0)] | None, None),
-    "pixel_mm": (Annotated[Number, at_least(0.01), at_most(10.0)] | None, None),
-}
-
-
-def check(spec: Any) -> list[tuple[tuple[str | int, ...], str]]:
-    """(location, message) of each problem."""
-    if spec.width_mm is None and spec.pixel_mm is None:
-        return [(("pixel_mm",), "give pixel_mm, width_mm or both")]
-    return []
+SPEC_FIELDS = rasterscale.SPEC_FIELDS
+check = rasterscale.check
 
 
 def values(spec: Any) -> dict[str, Any]:
