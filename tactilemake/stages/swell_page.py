@@ -84,6 +84,27 @@ def outline_shapes(
     return shapely.union_all(parts) if parts else shapely.Polygon()
 
 
+def outline_page(
+    labels: np.ndarray,
+    pixel_mm: float,
+    *,
+    page: str,
+    margin_mm: float,
+    line_mm: float,
+    frame: bool,
+    simplify_mm: float,
+) -> tuple[PageFit, Any]:
+    """The picture of ``labels`` fitted to ``page`` and its raised outline there: the borders
+    between areas traced within ``simplify_mm`` (see :func:`outline_shapes`)."""
+    from tactilemake.stages.boundaries import border_lines
+
+    height_mm, width_mm = labels.shape[0] * pixel_mm, labels.shape[1] * pixel_mm
+    fit = fit_page(width_mm, height_mm, page=page, margin_mm=margin_mm)
+    lines = border_lines(labels, pixel_mm, tolerance_mm=simplify_mm)
+    shapes = outline_shapes(lines, fit, width_mm=width_mm, height_mm=height_mm, line_mm=line_mm, frame=frame)
+    return fit, shapes
+
+
 def pattern_shapes(
     areas: Mapping[int, Any],
     textures: Sequence[str],

@@ -35,18 +35,16 @@ values = identity_values
 def run(ctx: TaskContext, params: Params, areas: AreaMap) -> None:
     from tactilemake.io.pdf import pages_pdf
     from tactilemake.io.swell import swell_svg
-    from tactilemake.stages.boundaries import border_lines
-    from tactilemake.stages.swell_page import fit_page, outline_shapes
+    from tactilemake.stages.swell_page import outline_page
 
-    fit = fit_page(areas.width_mm, areas.height_mm, page=params.page, margin_mm=params.margin_mm)
-    lines = border_lines(areas.labels, areas.pixel_mm, tolerance_mm=params.simplify_mm)
-    shapes = outline_shapes(
-        lines,
-        fit,
-        width_mm=areas.width_mm,
-        height_mm=areas.height_mm,
+    fit, shapes = outline_page(
+        areas.labels,
+        areas.pixel_mm,
+        page=params.page,
+        margin_mm=params.margin_mm,
         line_mm=params.line_mm,
         frame=params.frame,
+        simplify_mm=params.simplify_mm,
     )
     title = f"{ctx.values['title']}: tactile outline"
     meta = {**ctx.metadata(), "scale": f"{fit.scale:.4f}", "page": params.page}

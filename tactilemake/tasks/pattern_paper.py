@@ -37,18 +37,17 @@ values = identity_values
 def run(ctx: TaskContext, params: Params, areas: AreaMap, textures: TextureMap) -> None:
     from tactilemake.io.pdf import pages_pdf
     from tactilemake.io.swell import swell_svg
-    from tactilemake.stages.boundaries import area_shapes, border_lines
-    from tactilemake.stages.swell_page import fit_page, key_layout, outline_shapes, pattern_shapes
+    from tactilemake.stages.boundaries import area_shapes
+    from tactilemake.stages.swell_page import key_layout, outline_page, pattern_shapes
 
-    fit = fit_page(areas.width_mm, areas.height_mm, page=params.page, margin_mm=params.margin_mm)
-    lines = border_lines(areas.labels, areas.pixel_mm, tolerance_mm=params.simplify_mm)
-    outline = outline_shapes(
-        lines,
-        fit,
-        width_mm=areas.width_mm,
-        height_mm=areas.height_mm,
+    fit, outline = outline_page(
+        areas.labels,
+        areas.pixel_mm,
+        page=params.page,
+        margin_mm=params.margin_mm,
         line_mm=params.line_mm,
         frame=params.frame,
+        simplify_mm=params.simplify_mm,
     )
     filled = pattern_shapes(
         area_shapes(areas.labels, areas.pixel_mm, tolerance_mm=params.simplify_mm),
