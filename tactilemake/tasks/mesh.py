@@ -47,16 +47,17 @@ def run(ctx: TaskContext, params: Params, surface: ReliefSurface) -> None:
     if "3mf" in formats:
         ctx.write_bytes("relief.3mf", threemf_bytes(vertices, faces, metadata, name=str(ctx.values["name"])))
     rows, cols = surface.shape
+    grid = 2 * (rows - 1) * (cols - 1)
     width, depth = surface.size_mm
     report = {
         "triangles": len(faces),
         "vertices": len(vertices),
-        "grid_triangles": 2 * (rows - 1) * (cols - 1),
+        "grid_triangles": grid,
         "max_error_mm": round(error_mm, 6),
         "size_mm": [round(width, 4), round(depth, 4), round(float(surface.z_mm.max()), 4)],
         "volume_mm3": round(volume, 1),
         "manifold": True,
     }
     ctx.write_text("mesh.json", json.dumps(report, indent=2) + "\n")
-    share = len(faces) / (2 * (rows - 1) * (cols - 1))
+    share = len(faces) / grid
     ctx.note(f"{len(faces)} triangles ({share:.1%} of the full grid), vertical error <= {error_mm:.3f} mm")
