@@ -72,9 +72,10 @@ class AreaMap(Artifact):
         group = np.array([0] + [a.group for a in self.table], dtype=np.int32)
         return is_bend, group
 
-    def height_table(self, heights: dict[str, int]) -> np.ndarray:
-        """Height per label: named areas from ``heights``, the rest on 0 (or offset 0)."""
-        return np.array([0] + [heights.get(n, 0) for n in self.names], dtype=np.int32)
+    def height_table(self, heights: dict[str, int | float], dtype: Any = np.int32) -> np.ndarray:
+        """Height per label: named areas from ``heights``, the rest on 0 (or offset 0). Layers
+        are whole (int32); a relief keeps fractional steps with ``dtype=np.float64``."""
+        return np.array([0] + [heights.get(n, 0) for n in self.names], dtype=dtype)
 
     def to_json(self) -> dict[str, Any]:
         return {
@@ -110,11 +111,12 @@ class AreaMap(Artifact):
 
 @dataclass(frozen=True)
 class Heights(Artifact):
-    """Layer of every named flat area; offset (relative layer) of every bend area."""
+    """Layer of every named flat area; offset (relative layer) of every bend area. Whole
+    layers are ints; a fractional step (textured reliefs only) gives floats."""
 
     name = "heights"
 
-    heights: dict[str, int]
+    heights: dict[str, int | float]
 
     def to_json(self) -> dict[str, Any]:
         return {"heights": self.heights}

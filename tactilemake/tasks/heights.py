@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import difflib
-from typing import Any, cast
+from typing import Any
 
 from tactilemake.core.artifacts import AreaMap, Heights
 from tactilemake.core.constants import MAX_LAYERS
@@ -94,7 +94,4 @@ def run(ctx: TaskContext, params: Params, areas: AreaMap) -> Heights:
         raise problems[0]
     relations = [rel for entry in v["depth"] for rel in entry.relations]
     floors = {n: f for n, f in v["floors"].items() if not group_of[n]}
-    solved = solve_heights(list(v["floors"]), relations, floors=floors)
-    # Whole layers (ints, as Heights declares) unless a relation has a fractional step; core/artifacts.py
-    # stays as it is, since every stage's code key covers it.
-    return Heights(cast(dict[str, int], solved))
+    return Heights(solve_heights(list(v["floors"]), relations, floors=floors))

@@ -63,8 +63,7 @@ def run(ctx: TaskContext, params: Params, areas: AreaMap, heights: Heights) -> R
     }
     surface = interpolate_bends(
         areas.labels,
-        # Not areas.height_table, which is int32: a fractional step (textured reliefs) stays exact.
-        np.array([0] + [heights.heights.get(n, 0) for n in names], dtype=np.float64),
+        areas.height_table(heights.heights, dtype=np.float64),  # a fractional step stays exact
         is_bend,
         group,
         settings=settings,
