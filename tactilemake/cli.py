@@ -63,6 +63,11 @@ def _parser(raising: bool = False) -> argparse.ArgumentParser:
     )
     b.add_argument("--no-cache", action="store_true", help="leave the shared cache alone (docs/cache.md)")
     b.add_argument(
+        "--strict",
+        action="store_true",
+        help="fail when a task warns (a design-rule warning, a trimmed feature...): for CI",
+    )
+    b.add_argument(
         "--shard",
         metavar="I/N",
         help="build only the specs of shard I of N (balanced by the seconds the shared cache recorded)",
@@ -126,6 +131,10 @@ def cmd_build(args, project: Path) -> int:
     if args.json:
         _print_json(report.as_json())
     print(report.summary(), file=stream)
+    warned = sum(1 for r in report.remarks if r.level == "warning")
+    if args.strict and warned and report.ok:
+        print(f"--strict: {warned} warnings, so the build fails", file=stream)
+        return 1
     return 0 if report.ok else 1
 
 

@@ -1,0 +1,40 @@
+"""What every design-rule stage does with its result: ``drc.json``, ``drc.png``, the warnings,
+and a failed task when a rule marked as an error is broken (see tactilemake.core.drc)."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+
+from tactilemake.core.drc import Result, dumps, summary
+from tactilemake.core.errors import StageError
+from tactilemake.tasks.base import TaskContext
+
+#: How a recipe marks a rule: an error fails the build, a warning is listed (``build --strict``
+#: fails on it too), off skips it.
+Level = Literal["error", "warning", "off"]
+
+TARGETS = ("drc.json", "drc.png")
+
+
+def finish(ctx: TaskContext, result: Result, grey: np.ndarray, mm_per_px: float) -> None:
+    """Write ``drc.json`` and the overlay ``drc.png`` (``grey``: the output drawn in grey, (H, W)
+    uint8 at ``mm_per_px``), warn of each warning, and fail the task if there are errors."""
+    from tactilemake.io.png import png_bytes
+    from tactilemake.stages.drc_overlay import overlay
+
+    ctx.write_text("drc.json", dumps(result))
+    image = overlay(grey, mm_per_px, result.violations)
+    errors, warnings = len(result.errors), len(result.warnings)
+    text = f"design-rule check ({result.medium}): {errors} errors, {warnings} warnings"
+    ctx.write_bytes("drc.png", png_bytes(image, ctx.metadata(), description=text))
+    if result.errors:
+        lines = summary(Result(result.medium, result.rules, result.errors))
+        raise StageError(
+            ctx.job.task,
+            f"{text}:\n  " + "\n  ".join(lines) + "\n  see drc.png and drc.json in " + ctx.job.out,
+        )
+    for line in summary(Result(result.medium, result.rules, result.warnings)):
+        ctx.warn(f"design rule {line}")
+    ctx.note(text)
