@@ -108,6 +108,12 @@ def _parser(raising: bool = False) -> argparse.ArgumentParser:
     gc.add_argument(
         "--max-size", required=True, metavar="SIZE", help="what the cache may keep: 10G, 500MB, ..."
     )
+    cal = sub.add_parser(
+        "calibrate", help="write test sheets to tune a recipe's numbers to a machine (docs/calibration.md)"
+    )
+    cal.add_argument("--medium", required=True, choices=("swell-paper", "relief", "laser"))
+    cal.add_argument("-o", "--output", metavar="DIR", help="default: out/calibration/<medium>/")
+    cal.add_argument("--page", choices=("a4", "a3", "braille"), default="a4", help="swell paper's page")
     targets(sub.add_parser("list", help="list specs and their outputs"))
     targets(sub.add_parser("graph", help="print the task graph as text"), tasks=True)
     c = sub.add_parser("clean", help="delete what specs built (out/<spec>/)")
@@ -281,7 +287,17 @@ def cmd_cache(args, project: Path) -> int:
     return 0
 
 
+def cmd_calibrate(args, project: Path) -> int:
+    from tactilemake.engine.calibrate import calibrate
+
+    out = Path(args.output) if args.output else project / "out" / "calibration" / args.medium
+    for path in calibrate(args.medium, out, page=args.page):
+        print(f"wrote {path}")
+    return 0
+
+
 COMMANDS = {
+    "calibrate": cmd_calibrate,
     "verify-determinism": cmd_verify_determinism,
     "manifest": cmd_manifest,
     "cache": cmd_cache,

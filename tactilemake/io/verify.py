@@ -38,6 +38,13 @@ def check_file(name: str, data: bytes) -> None:
         head, tail = data[:64].split(), data[-64:].split()
         if head[:2] != [b"0", b"SECTION"] or tail[-2:] != [b"0", b"EOF"]:
             raise ValueError(f"{name} is not a complete DXF file")
+    elif suffix == "md":
+        try:
+            text = data.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise ValueError(f"{name} is not UTF-8 text ({exc})") from None
+        if not text.startswith("# ") or "\0" in text:
+            raise ValueError(f"{name} is not a Markdown document (no '# ' title on its first line)")
     elif suffix == "stl":
         _check_stl(name, data)
     elif suffix == "3mf":
