@@ -114,6 +114,9 @@ def _parser(raising: bool = False) -> argparse.ArgumentParser:
     cal.add_argument("--medium", required=True, choices=("swell-paper", "relief", "laser"))
     cal.add_argument("-o", "--output", metavar="DIR", help="default: out/calibration/<medium>/")
     cal.add_argument("--page", choices=("a4", "a3", "braille"), default="a4", help="swell paper's page")
+    cal.add_argument(
+        "--layer-mm", type=float, default=1.0, metavar="T", help="laser: the material's thickness (default 1)"
+    )
     targets(sub.add_parser("list", help="list specs and their outputs"))
     targets(sub.add_parser("graph", help="print the task graph as text"), tasks=True)
     c = sub.add_parser("clean", help="delete what specs built (out/<spec>/)")
@@ -291,7 +294,7 @@ def cmd_calibrate(args, project: Path) -> int:
     from tactilemake.engine.calibrate import calibrate
 
     out = Path(args.output) if args.output else project / "out" / "calibration" / args.medium
-    for path in calibrate(args.medium, out, page=args.page):
+    for path in calibrate(args.medium, out, page=args.page, layer_mm=args.layer_mm):
         print(f"wrote {path}")
     return 0
 

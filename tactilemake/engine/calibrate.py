@@ -62,13 +62,115 @@ def swell_files(page: str = "a4") -> list[tuple[str, bytes]]:
     ]
 
 
-MAKERS: dict[str, Callable[[str], list[tuple[str, bytes]]]] = {
+def _boxes(rows) -> list[tuple[str, tuple[float, float, float, float]]]:
+    return [(f"{row.letter}{s.number}", s.box_mm) for row in rows for s in row.samples]
+
+
+def _headings(rows, x_mm: float) -> list[tuple[float, float, str]]:
+    """Each row's title, just above its first sample."""
+    return [(x_mm, min(s.box_mm[1] for s in row.samples) - 2.6, f"{row.letter}: {row.title}") for row in rows]
+
+
+#: The calibration plate's mesh: no sample farther than this from the solid (a tenth of the
+#: smallest step on it).
+RELIEF_MAX_ERROR_MM = 0.01
+
+
+def relief_files(page: str = "a4") -> list[tuple[str, bytes]]:
+    """calibration.stl and .3mf (the plate, checked watertight), legend.svg, legend.png, calibration.md."""
+    from tactilemake.io.calibration import legend_picture, legend_svg
+    from tactilemake.io.mesh import stl_bytes, threemf_bytes
+    from tactilemake.io.png import png_bytes
+    from tactilemake.stages.calibration_common import calibration_md, fmt_mm
+    from tactilemake.stages.calibration_relief import relief_plate
+    from tactilemake.stages.hillshade import hillshade
+    from tactilemake.stages.relief_mesh import check_solid, mesh_surface
+
+    plate = relief_plate()
+    surface = plate.surface
+    vertices, faces, _ = mesh_surface(surface.z_mm, surface.pixel_mm, RELIEF_MAX_ERROR_MM)
+    try:
+        check_solid(vertices, faces)
+    except ValueError as exc:
+        raise TactileError(f"calibrate: the relief plate is not watertight ({exc}); this is a bug") from None
+    meta = _metadata("relief")
+    w, d = surface.size_mm
+    boxes = _boxes(plate.rows)
+    legend = legend_svg(
+        size_mm=(w, d),
+        title=f"tactilemake calibration plate, {fmt_mm(w)} x {fmt_mm(d)} mm: legend (far edge at the top)",
+        metadata=meta,
+        boxes=boxes,
+        headings=_headings(plate.rows, 14.0),
+    )
+    picture = legend_picture(hillshade(surface.z_mm, surface.pixel_mm), surface.pixel_mm, boxes)
+    intro = (
+        f"Print `calibration.stl` or `calibration.3mf` (a {fmt_mm(w)} x {fmt_mm(d)} mm plate, "
+        f"{fmt_mm(surface.base_mm + 0.6)} mm thick, samples up to "
+        f"{fmt_mm(float(surface.z_mm.max()))} mm) at 100 % scale, flat on the bed, with the "
+        "settings you use for reliefs. `legend.svg` (true scale) and `legend.png` show what is "
+        "where; rows run from the plate's far edge (row a) to its near edge, samples from left to "
+        "right. Check first that the plate measures its size: a printer that shrinks it needs "
+        "its own scale corrected before any other number here means anything."
+    )
+    files = ["calibration.stl", "calibration.3mf", "legend.svg", "legend.png"]
+    md = calibration_md("relief (3D printer)", intro, plate.rows, files)
+    return [
+        ("calibration.stl", stl_bytes(vertices, faces, meta)),
+        ("calibration.3mf", threemf_bytes(vertices, faces, meta, name="calibration plate")),
+        ("legend.svg", legend.encode("utf-8")),
+        ("legend.png", png_bytes(picture, meta, description="the calibration plate, shaded, samples boxed")),
+        ("calibration.md", md.encode("utf-8")),
+    ]
+
+
+#: The laser sheet's strokes, as the layered-depth-diagram recipe's ``sheets`` stage draws them.
+CUT_STROKE_MM = 0.01
+ENGRAVE_STROKE_MM = 0.2
+
+
+def laser_files(page: str = "a4", layer_mm: float = 1.0) -> list[tuple[str, bytes]]:
+    """calibration.svg and calibration.dxf (one sheet, cut and engrave layers), calibration.md."""
+    from tactilemake.io.sheets import sheet_dxf, sheet_svg
+    from tactilemake.stages.calibration_common import calibration_md, fmt_mm
+    from tactilemake.stages.calibration_laser import SHEET_MM, laser_sheet
+
+    sheet = laser_sheet(thickness_mm=layer_mm, hatch_mm=ENGRAVE_STROKE_MM)
+    meta = {**_metadata("laser"), "layer-mm": fmt_mm(layer_mm)}
+    svg = sheet_svg(
+        sheet.drawing,
+        title=f"tactilemake calibration sheet, laser, {fmt_mm(layer_mm)} mm material",
+        metadata=meta,
+        cut_stroke_mm=CUT_STROKE_MM,
+        engrave_stroke_mm=ENGRAVE_STROKE_MM,
+    )
+    intro = (
+        f"Cut `calibration.svg` or `calibration.dxf` ({fmt_mm(SHEET_MM[0])} x {fmt_mm(SHEET_MM[1])} mm, "
+        f"drawn for {fmt_mm(layer_mm)} mm material: `tactilemake calibrate --medium laser --layer-mm T` "
+        "draws it for another) with the settings you use for diagrams: red hairlines "
+        f"({fmt_mm(CUT_STROKE_MM)} mm) are cuts, blue strokes ({fmt_mm(ENGRAVE_STROKE_MM)} mm) "
+        "engraving, engraving first. In the DXF each sample's cuts are on layer `CUT_<sample>` and "
+        "its engraving on `ENGRAVE_<sample>`; in the SVG they are groups `piece-<sample>`. Rows "
+        "run from the top of the sheet; each row's letter is engraved at its left."
+    )
+    md = calibration_md("laser", intro, sheet.rows, ["calibration.svg", "calibration.dxf"])
+    return [
+        ("calibration.svg", svg.encode("utf-8")),
+        ("calibration.dxf", sheet_dxf(sheet.drawing, metadata=meta)),
+        ("calibration.md", md.encode("utf-8")),
+    ]
+
+
+MAKERS: dict[str, Callable[..., list[tuple[str, bytes]]]] = {
     "swell-paper": swell_files,
+    "relief": relief_files,
+    "laser": laser_files,
 }
 
 
-def calibrate(medium: str, out_dir: Path, *, page: str = "a4") -> list[Path]:
-    """Write the calibration sheet of ``medium`` into ``out_dir``; the paths written, in order."""
+def calibrate(medium: str, out_dir: Path, *, page: str = "a4", layer_mm: float = 1.0) -> list[Path]:
+    """Write the calibration sheet of ``medium`` into ``out_dir``; the paths written, in order.
+    ``page`` is swell paper's page, ``layer_mm`` the laser's material thickness."""
     from tactilemake.core.files import write_bytes
     from tactilemake.io.verify import check_file
 
@@ -76,7 +178,11 @@ def calibrate(medium: str, out_dir: Path, *, page: str = "a4") -> list[Path]:
         raise TactileError(f"unknown medium {medium!r} (known: {', '.join(MEDIA)})")
     if page not in PAGE_CHOICES:
         raise TactileError(f"unknown page {page!r} (known: {', '.join(PAGE_CHOICES)})")
-    files = MAKERS[medium](page)
+    if not 0.3 <= layer_mm <= 6.0:  # the comb's slots are 14 mm apart
+        raise TactileError(
+            f"--layer-mm must be between 0.3 and 6 mm (the material's thickness), got {layer_mm:g}"
+        )
+    files = laser_files(page, layer_mm) if medium == "laser" else MAKERS[medium](page)
     for name, data in files:  # every file checked before any is written
         try:
             check_file(name, data)

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from tactilemake.core.braille import translate
-from tactilemake.core.strokefont import text_strokes, text_width
+from tactilemake.core.strokefont import ADVANCE, GRID_HEIGHT, text_strokes, text_width
 
 
 @dataclass(frozen=True)
@@ -47,11 +47,43 @@ def fmt_mm(value: float) -> str:
     return s or "0"
 
 
+#: Row letters a-i for the engraving font, which holds digits only: single strokes on its grid
+#: (4 wide, x-height 4, ascenders to 6, g's tail to -2).
+ROW_GLYPHS: dict[str, list[list[tuple[float, float]]]] = {
+    "a": [[(4, 4), (4, 0)], [(4, 3), (3, 4), (1, 4), (0, 3), (0, 1), (1, 0), (3, 0), (4, 1)]],
+    "b": [[(0, 6), (0, 0)], [(0, 3), (1, 4), (3, 4), (4, 3), (4, 1), (3, 0), (1, 0), (0, 1)]],
+    "c": [[(4, 3), (3, 4), (1, 4), (0, 3), (0, 1), (1, 0), (3, 0), (4, 1)]],
+    "d": [[(4, 6), (4, 0)], [(4, 3), (3, 4), (1, 4), (0, 3), (0, 1), (1, 0), (3, 0), (4, 1)]],
+    "e": [[(0, 2), (4, 2), (4, 3), (3, 4), (1, 4), (0, 3), (0, 1), (1, 0), (3, 0), (4, 1)]],
+    "f": [[(3.5, 6), (2.5, 6), (1.5, 5), (1.5, 0)], [(0, 4), (3, 4)]],
+    "g": [
+        [(4, 4), (4, -1), (3, -2), (1, -2), (0, -1)],
+        [(4, 3), (3, 4), (1, 4), (0, 3), (0, 1), (1, 0), (3, 0), (4, 1)],
+    ],
+    "h": [[(0, 6), (0, 0)], [(0, 3), (1, 4), (3, 4), (4, 3), (4, 0)]],
+    "i": [[(2, 4), (2, 0)], [(2, 5.5), (2, 6)]],
+}
+
+
 def print_strokes(
     text: str, centre: tuple[float, float], height_mm: float
 ) -> list[list[tuple[float, float]]]:
-    """Polylines of ``text`` (digits, ``.`` and ``-``) in the engraving font, centred on ``centre``."""
-    return text_strokes(text, centre, height_mm)
+    """Polylines (y down) of ``text`` centred on ``centre``, cap height ``height_mm``: digits, ``.``
+    and ``-`` from the engraving font (:mod:`tactilemake.core.strokefont`), row letters a-i
+    from :data:`ROW_GLYPHS`."""
+    if not any(ch in ROW_GLYPHS for ch in text):
+        return text_strokes(text, centre, height_mm)
+    k = height_mm / GRID_HEIGHT
+    x0 = centre[0] - text_width(text, height_mm) / 2
+    y0 = centre[1] + height_mm / 2
+    out: list[list[tuple[float, float]]] = []
+    for i, ch in enumerate(text):
+        x = x0 + i * ADVANCE * k
+        if ch in ROW_GLYPHS:
+            out += [[(x + gx * k, y0 - gy * k) for gx, gy in line] for line in ROW_GLYPHS[ch]]
+        else:
+            out += text_strokes(ch, (x + text_width(ch, height_mm) / 2, centre[1]), height_mm)
+    return out
 
 
 def print_width(text: str, height_mm: float) -> float:
