@@ -82,6 +82,23 @@ def test_swell_md_names_samples_and_recipe_fields(swell):
     assert md.count("## Row ") == 9
 
 
+@pytest.mark.parametrize("page, size", [("a3", (297.0, 420.0)), ("braille", (279.4, 292.1))])
+def test_swell_other_pages_carry_the_same_samples_centred(page, size):
+    from tactilemake.stages.calibration_swell import swell_sheet
+
+    a4, other = swell_sheet("a4"), swell_sheet(page)
+    assert [p.page_mm for p in other.pages] == [size, size]
+    shift = round((size[0] - 180.0) / 2, 1) - 15.0  # the layout is 180 mm wide, on a 0.1 mm grid
+    for row4, row in zip(a4.rows, other.rows, strict=True):
+        for s4, s in zip(row4.samples, row.samples, strict=True):
+            assert s.value == s4.value
+            assert s.box_mm == pytest.approx(
+                (s4.box_mm[0] + shift, s4.box_mm[1], s4.box_mm[2] + shift, s4.box_mm[3])
+            )
+    bottom = max(g.bounds[3] for p in other.pages for _, g in p.shapes if not g.is_empty)
+    assert bottom < size[1] - 10.0  # everything inside the page's margin
+
+
 def test_bad_medium_is_argparse_error(capsys):
     with pytest.raises(SystemExit) as exc:
         main(["calibrate", "--medium", "paper"])

@@ -149,11 +149,18 @@ def laser_files(page: str = "a4", layer_mm: float = 1.0) -> list[tuple[str, byte
         f"drawn for {fmt_mm(layer_mm)} mm material: `tactilemake calibrate --medium laser --layer-mm T` "
         "draws it for another) with the settings you use for diagrams: red hairlines "
         f"({fmt_mm(CUT_STROKE_MM)} mm) are cuts, blue strokes ({fmt_mm(ENGRAVE_STROKE_MM)} mm) "
-        "engraving, engraving first. In the DXF each sample's cuts are on layer `CUT_<sample>` and "
-        "its engraving on `ENGRAVE_<sample>`; in the SVG they are groups `piece-<sample>`. Rows "
+        "engraving, engraving first. In the DXF the cuts of a piece are on layer `CUT_<piece>` and "
+        "its engraving on `ENGRAVE_<piece>`, in the SVG in groups `piece-<piece>`: a piece is a "
+        "sample (`a2`, `f3`) or a row's strip (`b` the comb, `c` the strip of sizes, `d` the bar "
+        "of fingers, `e` the plate of numbers). Rows "
         "run from the top of the sheet; each row's letter is engraved at its left."
     )
-    md = calibration_md("laser", intro, sheet.rows, ["calibration.svg", "calibration.dxf"])
+    labels = (
+        "Every row has its letter engraved at its left, every sample its value engraved beside it "
+        "(braille is on the tags of row f only: each engraved label costs laser time). `b4` is row "
+        "b, sample 4, counted from the left."
+    )
+    md = calibration_md("laser", intro, sheet.rows, ["calibration.svg", "calibration.dxf"], labels)
     return [
         ("calibration.svg", svg.encode("utf-8")),
         ("calibration.dxf", sheet_dxf(sheet.drawing, metadata=meta)),

@@ -105,21 +105,19 @@ def stroke_shapes(strokes: Sequence[Sequence[tuple[float, float]]], width_mm: fl
     return shapely.union_all(shapely.buffer(lines, width_mm / 2, quad_segs=4))
 
 
-def calibration_md(medium: str, intro: str, rows: Sequence[Row], files: Sequence[str]) -> str:
+#: How the samples are labelled, for ``calibration.md``: in print and braille (paper, relief).
+LABELS_BOTH = (
+    "Every row has a letter, printed and in braille at its left; every sample its number in the "
+    "row in braille and its value in print. `b6` is row b, sample 6."
+)
+
+
+def calibration_md(
+    medium: str, intro: str, rows: Sequence[Row], files: Sequence[str], labels: str = LABELS_BOTH
+) -> str:
     """The sheet's instructions: what each sample is, what to measure, which recipe field to change."""
-    out = [
-        f"# Calibration sheet: {medium}",
-        "",
-        intro,
-        "",
-        "Files: " + ", ".join(f"`{f}`" for f in files),
-        "",
-    ]
-    out += [
-        "Every row has a letter, printed and in braille at its left; every sample its number in the",
-        "row, printed and in braille, and its value printed. `b6` is row b, sample 6.",
-        "",
-    ]
+    out = [f"# Calibration sheet: {medium}", "", intro, ""]
+    out += ["Files: " + ", ".join(f"`{f}`" for f in files), "", labels, ""]
     for row in rows:
         out += [
             f"## Row {row.letter}: {row.title}",

@@ -117,8 +117,9 @@ def laser_sheet(thickness_mm: float = 1.0, hatch_mm: float = 0.2) -> LaserSheet:
     kerf = Row(
         "a",
         "Kerf squares: side as drawn, mm",
-        "each square's side with calipers; the kerf is the drawn side minus the measured one "
-        "(with `nest.offset_kerf: false`; with it true, the squares should measure their size)",
+        "each square's side with calipers: these paths are cut on the line, so the kerf is the "
+        "drawn side minus the measured one; set `nest.kerf_mm` to it, and `nest.offset_kerf: true` "
+        "cuts half of it outside every outline so that pieces keep their drawn size",
         "`nest.kerf_mm`, `nest.offset_kerf`",
     )
     row_letter("a", y)

@@ -66,7 +66,7 @@ class _Layout:
 
     def __init__(self, page: SwellPage, title: str) -> None:
         self.page = page
-        self.x0 = (page.page_mm[0] - WIDTH_MM) / 2
+        self.x0 = round((page.page_mm[0] - WIDTH_MM) / 2, 1)  # on the 0.1 mm grid of the samples
         self.y = TOP_MM
         page.texts.append((self.x0, self.y + 4.0, 4.0, title))
         # Scale bar: two 5 mm ticks whose outer edges are SCALE_BAR_MM apart, joined by a bar.
@@ -94,14 +94,14 @@ class _Layout:
         per_line = per_line or count
         self.page.texts.append((self.x0, self.y + HEADING_MM, HEADING_MM, f"{row.letter}   {row.title}"))
         self.page.shapes.append((f"row-{row.letter}", braille_dots(row.letter, self.x0, self.y + 6.0)))
-        left = self.x0 + 14.0
         slot = (WIDTH_MM - 14.0) / per_line
         out = []
         y = self.y + 6.0
         for k in range(count):
             if k and k % per_line == 0:
                 y += height_mm + 17.0
-            cx = round(left + (k % per_line + 0.5) * slot, 1)  # on a 0.1 mm grid: exact in the file
+            # on a 0.1 mm grid, so that widths are exact in the file's 3 decimals
+            cx = round(self.x0 + round(14.0 + (k % per_line + 0.5) * slot, 1), 1)
             out.append((cx, y))
             number = str(k + 1)
             cells = braille_of(number)
