@@ -31,6 +31,7 @@ from tactilemake.stages.calibration_common import (
     braille_of,
     fmt_mm,
     print_strokes,
+    print_width,
     stroke_shapes,
 )
 
@@ -136,8 +137,6 @@ class _Plate:
 
     def value(self, text: str, x: float, top: float, height_mm: float) -> None:
         """The printed value under a sample, raised, its left end at x."""
-        from tactilemake.stages.calibration_common import print_width
-
         w = print_width(text, LABEL_MM)
         self.text(text, (x + w / 2, top + height_mm + 1.5 + LABEL_MM / 2), LABEL_MM, 0.6, TEXT_MM)
 
@@ -230,8 +229,6 @@ def relief_plate() -> ReliefPlate:
             zip(plate.row(row, len(TEXT_HEIGHTS_MM), 8.0, 5), TEXT_HEIGHTS_MM, strict=True)
         ):
             stroke = max(0.6, 0.15 * th)
-            from tactilemake.stages.calibration_common import print_width
-
             w = print_width(TEXT_SAMPLE, th)
             plate.text(TEXT_SAMPLE, (x + w / 2, top + 4.0), th, stroke, sign * TEXT_MM)
             row.samples.append(
