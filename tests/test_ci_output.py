@@ -76,8 +76,8 @@ def test_spec_field_errors_of_several_files(cli, project):
     assert result.err.splitlines() == [
         "specs/t.yaml:2: pixel_mm: expected a number, got 'fine'",
         "specs/u.yaml:1: titl: unknown key 'titl'; did you mean 'title'? (allowed: areas, artist, "
-        "corrections, depth, name, outputs, painting, part_order, pixel_mm, planes, source, textures, "
-        "title, width_mm, year)",
+        "corrections, depth, labels, language, name, outputs, painting, part_order, pixel_mm, planes, "
+        "source, textures, title, width_mm, year)",
         "specs/u.yaml:1: title: required field is missing",
     ]
     assert not (project.root / "out").exists()

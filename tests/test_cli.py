@@ -18,8 +18,8 @@ from tactilemake.recipes import load_recipes
 from tactilemake.speclang.areas import Area
 
 TOP_KEYS = (
-    "areas, artist, corrections, depth, name, outputs, painting, part_order, pixel_mm, planes, source, "
-    "textures, title, "
+    "areas, artist, corrections, depth, labels, language, name, outputs, painting, part_order, pixel_mm, "
+    "planes, source, textures, title, "
     "width_mm, year"
 )
 LDD = load_recipes().recipes["layered-depth-diagram"]

@@ -27,6 +27,9 @@ class TactileDrawing(Artifact):
     texts: tuple[tuple[float, float, float, str], ...]  # (x, y, size mm, text): baseline start
     description: str  # what the page shows, one line
     measures: dict[str, Any]  # JSON: the figures the manifest reports
+    #: The key page (same page size): labels that did not fit, key then full text; empty: none.
+    key_shapes: tuple[tuple[str, str], ...] = ()
+    key_texts: tuple[tuple[float, float, float, str], ...] = ()
 
     @classmethod
     def from_geometry(
@@ -36,21 +39,18 @@ class TactileDrawing(Artifact):
         texts: list[tuple[float, float, float, str]],
         description: str,
         measures: dict[str, Any],
+        key_shapes: list[tuple[str, Any]] = (),  # type: ignore[assignment]
+        key_texts: list[tuple[float, float, float, str]] = (),  # type: ignore[assignment]
     ) -> TactileDrawing:
         """From shapely geometries (empty ones left out)."""
-        import shapely
-
-        kept = tuple(
-            (ident, shapely.to_wkt(g, rounding_precision=DECIMALS, trim=True))
-            for ident, g in shapes
-            if g is not None and not g.is_empty
-        )
         return cls(
             (float(page_mm[0]), float(page_mm[1])),
-            kept,
-            tuple((round(x, DECIMALS), round(y, DECIMALS), size, t) for x, y, size, t in texts),
+            _wkts(shapes),
+            _texts(texts),
             description,
             measures,
+            _wkts(key_shapes),
+            _texts(key_texts),
         )
 
     def geometries(self) -> list[tuple[str, Any]]:
@@ -59,6 +59,12 @@ class TactileDrawing(Artifact):
 
         return [(ident, shapely.from_wkt(wkt)) for ident, wkt in self.shapes]
 
+    def key_geometries(self) -> list[tuple[str, Any]]:
+        """(id, shapely geometry) of every shape of the key page."""
+        import shapely
+
+        return [(ident, shapely.from_wkt(wkt)) for ident, wkt in self.key_shapes]
+
     def to_json(self) -> dict[str, Any]:
         return {
             "page_mm": list(self.page_mm),
@@ -66,6 +72,8 @@ class TactileDrawing(Artifact):
             "texts": [list(t) for t in self.texts],
             "description": self.description,
             "measures": self.measures,
+            "key_shapes": [{"id": i, "wkt": w} for i, w in self.key_shapes],
+            "key_texts": [list(t) for t in self.key_texts],
         }
 
     @classmethod
@@ -77,4 +85,20 @@ class TactileDrawing(Artifact):
             tuple((float(x), float(y), float(z), str(t)) for x, y, z, t in data["texts"]),
             str(data["description"]),
             dict(data["measures"]),
+            tuple((s["id"], s["wkt"]) for s in data.get("key_shapes", [])),
+            tuple((float(x), float(y), float(z), str(t)) for x, y, z, t in data.get("key_texts", [])),
         )
+
+
+def _wkts(shapes: Any) -> tuple[tuple[str, str], ...]:
+    import shapely
+
+    return tuple(
+        (ident, shapely.to_wkt(g, rounding_precision=DECIMALS, trim=True))
+        for ident, g in shapes
+        if g is not None and not g.is_empty
+    )
+
+
+def _texts(texts: Any) -> tuple[tuple[float, float, float, str], ...]:
+    return tuple((round(x, DECIMALS), round(y, DECIMALS), size, t) for x, y, size, t in texts)

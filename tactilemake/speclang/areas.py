@@ -10,7 +10,7 @@ from pydantic import AfterValidator, BeforeValidator, Field, model_validator
 
 from tactilemake.core.constants import MAX_LAYERS, MAX_STEP
 from tactilemake.core.relations import NAME, DepthEntry
-from tactilemake.speclang.model import Count, Frozen, Number, at_least, at_most
+from tactilemake.speclang.model import Count, Frozen, Number, Text, at_least, at_most
 
 
 def _area_name(name: str) -> str:
@@ -45,6 +45,8 @@ class Area(Frozen):
     min_layer: Annotated[Count, at_least(0), at_most(MAX_LAYERS - 1)] = 0
     #: Makes the area a bend area (or sets how a bend drawn in cyan interpolates).
     bend: Bend | None = None
+    #: What the area is called on the tactile graphic (in braille and/or print; see docs/labels.md).
+    label: Annotated[Text, Field(min_length=1)] | None = None
 
     @model_validator(mode="before")
     @classmethod

@@ -40,8 +40,19 @@ def run(ctx: TaskContext, params: Params, drawing: TactileDrawing) -> None:
         page_mm=drawing.page_mm, title=title, metadata=meta, shapes=drawing.geometries(), texts=drawing.texts
     )
     ctx.write_text("drawing.svg", svg)
+    pages = [svg]
+    if drawing.key_shapes or drawing.key_texts:  # key.svg is written only when there is a key
+        key = swell_svg(
+            page_mm=drawing.page_mm,
+            title=f"{title}: key",
+            metadata=meta,
+            shapes=drawing.key_geometries(),
+            texts=drawing.key_texts,
+        )
+        ctx.write_text("key.svg", key)
+        pages.append(key)
     ctx.write_bytes(
-        "drawing.pdf", pages_pdf([svg], title=title, author=v.get("artist") or "", subject=ctx.key)
+        "drawing.pdf", pages_pdf(pages, title=title, author=v.get("artist") or "", subject=ctx.key)
     )
     preview = svg_grey(svg, width_px=params.preview_px)
     ctx.write_bytes("preview.png", png_bytes(preview, meta, description=f"{title} (black is raised)"))
@@ -52,7 +63,8 @@ def run(ctx: TaskContext, params: Params, drawing: TactileDrawing) -> None:
         "generator": f"tactilemake {__version__}",
         "inputs_sha256": ctx.key,
         "description": drawing.description,
-        "files": {"svg": "drawing.svg", "pdf": "drawing.pdf", "preview": "preview.png"},
+        "files": {"svg": "drawing.svg", "pdf": "drawing.pdf", "preview": "preview.png"}
+        | ({"key": "key.svg"} if len(pages) > 1 else {}),
         **drawing.measures,
     }
     ctx.write_text("manifest.json", json.dumps(manifest, indent=1, ensure_ascii=False) + "\n")

@@ -11,7 +11,7 @@ from typing import Annotated, Any
 
 from pydantic import AfterValidator, Field, model_validator
 
-from tactilemake.speclang.model import Flag, Frozen, NonNegativeMM, Number, PositiveMM, at_most
+from tactilemake.speclang.model import Flag, Frozen, NonNegativeMM, Number, PositiveMM, Text, at_most
 
 KEY = "cad"
 DRAWING = "cad"
@@ -206,6 +206,8 @@ class Part(Frozen):
     fillet_mm: Length | None = None
     #: A helper for other parts' booleans, not itself a part of the object.
     tool: Flag = False
+    #: What the part is called on the tactile graphic (read by the ``labels`` stage only).
+    label: Annotated[Text, Field(min_length=1)] | None = None
 
     @property
     def shape(self) -> tuple[str, Any] | None:
@@ -301,7 +303,7 @@ def _cycle(scene: dict[str, Part]) -> list[str]:
 def values(spec: Any) -> dict[str, Any]:
     return {
         "cad": {
-            name: part.model_dump(mode="json", exclude_defaults=True)
+            name: part.model_dump(mode="json", exclude_defaults=True, exclude={"label"})
             for name, part in spec.source.cad.items()
         },
         "size_mm": spec.source.size_mm,
