@@ -100,3 +100,16 @@ def test_labels_do_not_enter_the_areas_stage(project):
     before = areas.values(load(project))
     project.edit("  box: [15, 15]\n", "  box: {seed: [15, 15], label: Red box}\n")
     assert areas.values(load(project)) == before
+
+
+def test_a_table_that_needs_liblouis_says_how_to_install_it(project, monkeypatch):
+    monkeypatch.setattr(labels, "louis_available", lambda: False)
+    project.edit("outputs:\n", "language: de\nlabels:\n  box: Kiste\noutputs:\n")
+    with pytest.raises(labels.LabelProblem) as info:
+        run(load(project))
+    assert info.value.field == "language"
+    assert info.value.message == (
+        "the braille table 'de-g1.ctb' (language 'de') needs liblouis, which is not installed; install "
+        "liblouis: `apt-get install liblouis-bin` (Debian, Ubuntu), `brew install liblouis` (macOS); or "
+        "write the labels in English for the built-in UEB grade 1"
+    )

@@ -14,7 +14,7 @@ from typing import Annotated, Any
 
 from pydantic import AfterValidator, Field
 
-from tactilemake.core.braille import BUILT_IN, BrailleError, translate
+from tactilemake.core.braille import BUILT_IN, INSTALL_LIBLOUIS, BrailleError, louis_available, translate
 from tactilemake.core.errors import InputProblem
 from tactilemake.core.labelset import LabelSet, LabelText, Show
 from tactilemake.speclang.model import StageParams, Text
@@ -114,6 +114,12 @@ def run(ctx: Any, params: Params) -> LabelSet:
         table = table_for(v["language"], params.table)
     except InputProblem as exc:
         raise LabelProblem("language", exc.message) from None
+    if table != BUILT_IN and params.show != "print" and v["labels"] and not louis_available():
+        raise LabelProblem(
+            "language",
+            f"the braille table {table!r} (language {v['language']!r}) needs liblouis, which is not "
+            f"installed; {INSTALL_LIBLOUIS}; or write the labels in English for the built-in UEB grade 1",
+        )
     labels = []
     for name, (text, field) in v["labels"].items():
         try:
