@@ -134,6 +134,10 @@ outputs:
   - kind: textured-relief
     gamma: 1.5
   # The same relief as G-code for a CNC mill (docs/cnc-relief.md): roughing.nc (6 mm flat end),
-  # finishing.nc (3 mm ball), checked for gouges; a simulated carve in carve.png.
+  # finishing.nc (3 mm ball, then a long-neck 1 mm ball into the wedge-shaped pockets the 3 mm ball cannot
+  # enter: drc-cnc's concave-radius rule), checked for gouges; a simulated carve in carve.png.
   - kind: cnc-relief
     gamma: 1.5
+    finishing:
+      - {tool: ball3, direction: x}
+      - {tool: ball1long, direction: x}

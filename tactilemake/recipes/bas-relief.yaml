@@ -36,3 +36,13 @@ stages:
     format: png
     params:
       preview_px: 2000           # long side of the shaded picture
+  - stage: drc-relief             # design rules (docs/design-rules-solid.md): drc.json, drc.png
+    params:
+      min_step_mm: 0.25          # a step between plateaus lower than this is not felt (warning)
+      min_feature_mm: 0.5        # ridges and peaks narrower than the nozzle or tool (warning)
+      feature_height_mm: 0.25    # ... where they stand higher than this above what it can form
+      wall_level: "off"          # walls steeper than wall_deg taller than max_wall_mm
+      max_relief_mm: 30          # relief above its base (error beyond)
+      bed_x_mm: 250              # the printer's bed; a larger solid is a warning
+      bed_y_mm: 210
+      bed_z_mm: 210

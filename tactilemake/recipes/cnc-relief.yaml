@@ -32,6 +32,9 @@ stages:
                 feed_mm_min: 1500.0, plunge_mm_min: 400.0, spindle_rpm: 18000.0}
         ball1: {shape: ball, diameter_mm: 1.0, flute_mm: 6.0, stepover_mm: 0.12, stepdown_mm: 0.5,
                 feed_mm_min: 1000.0, plunge_mm_min: 300.0, spindle_rpm: 18000.0}
+        # a long-neck 1 mm ball (12 mm reach) to finish the pockets ball3 cannot enter
+        ball1long: {shape: ball, diameter_mm: 1.0, flute_mm: 12.0, stepover_mm: 0.4, stepdown_mm: 0.5,
+                    feed_mm_min: 800.0, plunge_mm_min: 250.0, spindle_rpm: 18000.0}
         taper: {shape: tapered, diameter_mm: 3.175, tip_diameter_mm: 0.5, taper_deg: 5.0,
                 flute_mm: 15.0, stepover_mm: 0.06, stepdown_mm: 0.5,
                 feed_mm_min: 1000.0, plunge_mm_min: 300.0, spindle_rpm: 18000.0}
@@ -44,3 +47,8 @@ stages:
     format: linuxcnc           # or grbl
     params:
       preview_px: 2000         # long side of carve.png
+  - stage: drc-cnc                # design rules (docs/design-rules-solid.md): drc.json, drc.png
+    params:
+      concave_height_mm: 0.25    # material left beyond the smallest ball's fillet (warning)
+      concave_area_mm2: 1.0      # ... over at least this area
+      max_scallop_mm: 0.05       # cusp between finishing raster lines (warning)

@@ -48,6 +48,8 @@ MODULES = (
     "tactilemake.tasks.line_drawing",
     "tactilemake.tasks.drawing_paper",
     "tactilemake.tasks.bana_views",
+    "tactilemake.tasks.drc_relief",
+    "tactilemake.tasks.drc_cnc",
 )
 ENTRY_POINTS = "tactilemake.stages"
 
