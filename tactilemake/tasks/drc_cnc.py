@@ -16,7 +16,7 @@ from tactilemake.core.toolpath import Toolpaths
 from tactilemake.speclang.model import PositiveCount, PositiveMM, StageParams, at_most
 from tactilemake.tasks.base import TaskContext, identity_values
 from tactilemake.tasks.drc_common import TARGETS as DRC_TARGETS
-from tactilemake.tasks.drc_common import Level
+from tactilemake.tasks.drc_relief import RuleLevel
 
 NAME = "drc-cnc"
 DOC = "design-rule check of a CNC job: unreachable concave places, flute length, stock -> drc.json, drc.png"
@@ -27,15 +27,15 @@ TARGETS = DRC_TARGETS
 class Params(StageParams):
     #: concave-radius: material the finishing tools leave above the target, beyond the fillet of
     #: their smallest ball, higher than concave_height_mm over at least concave_area_mm2.
-    concave_level: Level = "warning"
+    concave_level: RuleLevel = "warning"
     concave_height_mm: Annotated[PositiveMM, at_most(10.0)] = 0.25
     concave_area_mm2: PositiveMM = 1.0
     #: flute-length: a cut deeper below the stock top than the tool's flute_mm.
-    flute_level: Level = "error"
+    flute_level: RuleLevel = "error"
     #: stock: the block holds the relief, and rapids clear it.
-    stock_level: Level = "error"
+    stock_level: RuleLevel = "error"
     #: scallop: the cusp a finishing ball leaves between its raster lines on a flat floor.
-    scallop_level: Level = "warning"
+    scallop_level: RuleLevel = "warning"
     max_scallop_mm: PositiveMM = 0.05
     #: Long side of drc.png.
     drc_px: Annotated[PositiveCount, at_most(20000)] = 2000

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from pydantic import Field
+from pydantic import BeforeValidator, Field
 
 from tactilemake.core.surface import ReliefSurface
 from tactilemake.speclang.model import NonNegativeMM, PositiveCount, PositiveMM, StageParams, at_most
@@ -27,9 +27,17 @@ TARGETS = DRC_TARGETS
 Degrees = Annotated[float, Field(gt=0, lt=90)]
 
 
+def _unquoted_off(value: Any) -> Any:
+    return "off" if value is False else value  # YAML 1.1 reads a bare off as false
+
+
+#: A rule's level; a bare ``off`` in YAML (read as false) means "off".
+RuleLevel = Annotated[Level, BeforeValidator(_unquoted_off)]
+
+
 class Params(StageParams):
     #: height-step: a step between two plateaus lower than min_step_mm is not felt.
-    step_level: Level = "warning"
+    step_level: RuleLevel = "warning"
     min_step_mm: Annotated[PositiveMM, at_most(10.0)] = 0.25
     #: Differences up to this are one level (no step at all).
     same_level_mm: NonNegativeMM = 0.05
@@ -44,19 +52,19 @@ class Params(StageParams):
     min_border_mm: PositiveMM = 2.0
     #: thin-feature: raised features narrower than the nozzle or tool, where the surface loses
     #: more than feature_height_mm.
-    feature_level: Level = "warning"
+    feature_level: RuleLevel = "warning"
     min_feature_mm: Annotated[PositiveMM, at_most(20.0)] = 0.5
     feature_height_mm: PositiveMM = 0.25
     #: wall-height: walls steeper than wall_deg rising more than max_wall_mm.
-    wall_level: Level = "off"
+    wall_level: RuleLevel = "off"
     wall_deg: Degrees = 80.0
     max_wall_mm: PositiveMM = 5.0
     #: relief-depth: the relief above its base within these bounds.
-    depth_level: Level = "error"
+    depth_level: RuleLevel = "error"
     min_relief_mm: NonNegativeMM = 0.5
     max_relief_mm: PositiveMM = 30.0
     #: bed-size: the solid fits the printer's (or mill's) bed, turned by 90 degrees if needed.
-    bed_level: Level = "warning"
+    bed_level: RuleLevel = "warning"
     bed_x_mm: PositiveMM = 250.0
     bed_y_mm: PositiveMM = 210.0
     bed_z_mm: PositiveMM = 210.0

@@ -108,3 +108,16 @@ def test_the_stage_reports_each_planted_violation_with_its_text():
         "relief-depth at (11.0, 1.0) mm on the picture: the relief rises 1.90 mm above its base, "
         "more than 1.5 mm"
     ]
+
+
+def test_a_bare_off_in_yaml_turns_a_rule_off():
+    import yaml
+
+    from tactilemake.tasks import drc_cnc
+
+    params = yaml.safe_load("step_level: off\nbed_level: error\n")
+    assert params == {"step_level": False, "bed_level": "error"}
+    assert drc_relief.Params.model_validate(params).step_level == "off"
+    assert drc_cnc.Params.model_validate({"concave_level": False}).concave_level == "off"
+    with pytest.raises(ValueError, match="Input should be 'error', 'warning' or 'off'"):
+        drc_relief.Params.model_validate({"step_level": True})
