@@ -49,6 +49,8 @@ MODULES = (
     "tactilemake.tasks.drawing_paper",
     "tactilemake.tasks.bana_views",
     "tactilemake.tasks.labels",
+    "tactilemake.tasks.drc_relief",
+    "tactilemake.tasks.drc_cnc",
 )
 ENTRY_POINTS = "tactilemake.stages"
 
