@@ -158,8 +158,8 @@ def relief_plate() -> ReliefPlate:
         "Height steps, mm",
         "the lowest pad you still feel as a step; measure the printed pads' height with calipers "
         "(pad top minus plate top is the value)",
-        "`planes.step_mm`, `pattern-relief.texture_mm` / `outline_mm`, `outline-relief.relief_mm`, "
-        "`mesh.max_error_mm` (keep it well under the smallest step you feel)",
+        "`drc-relief.min_step_mm`, `planes.step_mm`, `pattern-relief.texture_mm` / `outline_mm`, "
+        "`outline-relief.relief_mm`, `mesh.max_error_mm` (keep it well under the smallest step you feel)",
     )
     for k, ((x, top), h) in enumerate(zip(plate.row(steps, len(STEPS_MM), s, 8), STEPS_MM, strict=True)):
         plate.pad(x, top, s, s, h)
@@ -172,7 +172,8 @@ def relief_plate() -> ReliefPlate:
         f"Ridges {fmt_mm(RIDGE_HEIGHT_MM)} mm high: width at half height, mm",
         "the narrowest ridge that prints whole and that you can follow; measure its width with "
         "calipers at half its height",
-        "`outline-relief.line_mm`, `pattern-relief.line_mm`, `bas-relief.wall_mm`",
+        "`drc-relief.min_feature_mm`, `outline-relief.line_mm`, `pattern-relief.line_mm`, "
+        "`bas-relief.wall_mm`",
     )
     for k, ((x, top), w) in enumerate(zip(plate.row(ridges, len(RIDGES_MM), s, 7), RIDGES_MM, strict=True)):
         plate.pad(x + 2.0, top, w, s, RIDGE_HEIGHT_MM)
@@ -184,8 +185,8 @@ def relief_plate() -> ReliefPlate:
         "c",
         f"Walls rising {fmt_mm(SLOPE_HEIGHT_MM)} mm: angle from the plate, degrees",
         "the steepest wall that prints cleanly and that a finger follows rather than bumps into",
-        "`bas-relief.outline_slope`, `bas-relief.max_slope`, `bas-relief.wall_mm`, and the relief "
-        "design-rule check's steepest wall",
+        "`drc-relief.wall_deg` / `max_wall_mm`, `bas-relief.outline_slope`, `bas-relief.max_slope`, "
+        "`bas-relief.wall_mm`",
     )
     for k, ((x, top), deg) in enumerate(
         zip(plate.row(slopes, len(SLOPES_DEG), s, 6), SLOPES_DEG, strict=True)
