@@ -5,8 +5,8 @@ description: Raised-line drawing of the area outlines, as a relief and a swell-p
 # From an edge drawing (areas) or from a painting alone (clusters, segment: section 3.1).
 sources: [edges, image]
 aliases:
-  line_mm: [outline-relief.line_mm, outline-paper.line_mm]
-  frame: [outline-relief.frame, outline-paper.frame]
+  line_mm: [outline-relief.line_mm, outline-page.line_mm]
+  frame: [outline-relief.frame, outline-page.frame]
 stages:
   - stage: areas
     source: edges
@@ -34,13 +34,14 @@ stages:
       base_mm: 2.0             # thickness of the plate
       smooth_mm: 0.15          # Gaussian sigma that rounds the lines' edges
       frame: true              # a raised frame along the inside of the picture's edge
-  - stage: outline-paper
-    format: svg+pdf
+  - stage: outline-page
     params:
       page: a4                 # a4, a3 or braille (11 x 11.5 in); landscape where that fits larger
       margin_mm: 15.0
       line_mm: 1.0             # on the page: the picture is scaled to fit, the lines are not
       frame: true
+  - stage: outline-paper
+    format: svg+pdf
   - stage: mesh
     format: stl+3mf
     params:

@@ -38,6 +38,7 @@ MODULES = (
     "tactilemake.tasks.view",
     "tactilemake.tasks.bas_relief",
     "tactilemake.tasks.outline_relief",
+    "tactilemake.tasks.outline_page",
     "tactilemake.tasks.outline_paper",
     "tactilemake.tasks.textures",
     "tactilemake.tasks.pattern_relief",
