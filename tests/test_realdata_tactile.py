@@ -131,7 +131,7 @@ def test_pattern_elements_are_wide_and_two_mm_apart_on_the_page(built):
 
     page = built / "texturised-pattern" / "pattern.svg"
     assert _thinnest_mm(_black(page)) >= 0.5 - PX_MM
-    textures, outline = _black(page, keep="area-"), _black(page, keep="outline")
+    textures, outline = _black(page, keep="texture:"), _black(page, keep="outline")
     assert textures.mean() > 0.05
     # Texture elements at least 2 mm apart, and at least 2 mm from the outlines (less the raster's
     # rounding on either side). Outlines may come closer to each other where the areas do.

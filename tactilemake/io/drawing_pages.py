@@ -30,8 +30,6 @@ def drawing_pages(
 ) -> DrawingPages:
     """The files of ``drawing``: black shapes at true size, print texts, and the key page
     (``key_shapes``, ``key_texts``) as a second SVG and the PDF's second page."""
-    import shapely
-
     from tactilemake.io.pdf import pages_pdf
     from tactilemake.io.swell import swell_svg
 
@@ -42,16 +40,14 @@ def drawing_pages(
         shapes=drawing.geometries(),
         texts=drawing.texts,
     )
-    key_shapes = getattr(drawing, "key_shapes", ())
-    key_texts = getattr(drawing, "key_texts", ())
     key = None
-    if key_shapes or key_texts:
+    if drawing.key_shapes or drawing.key_texts:
         key = swell_svg(
             page_mm=drawing.page_mm,
             title=key_title,
             metadata=metadata,
-            shapes=[(ident, shapely.from_wkt(wkt)) for ident, wkt in key_shapes],
-            texts=key_texts,
+            shapes=drawing.key_geometries(),
+            texts=drawing.key_texts,
         )
     pdf = pages_pdf([page] if key is None else [page, key], title=title, author=author, subject=subject)
     return DrawingPages(page, key, pdf)

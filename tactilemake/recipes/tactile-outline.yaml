@@ -34,12 +34,18 @@ stages:
       base_mm: 2.0             # thickness of the plate
       smooth_mm: 0.15          # Gaussian sigma that rounds the lines' edges
       frame: true              # a raised frame along the inside of the picture's edge
+  - stage: labels
+    params:
+      show: both               # braille for the finger, print for a sighted helper, or both
+      table: null              # braille table: by the spec's language (en: ueb-grade1, built in)
   - stage: outline-page
     params:
       page: a4                 # a4, a3 or braille (11 x 11.5 in); landscape where that fits larger
       margin_mm: 15.0
       line_mm: 1.0             # on the page: the picture is scaled to fit, the lines are not
       frame: true
+      label_clearance_mm: 3.0  # free paper around a label's braille (BANA: >= 3 mm from any line)
+      lead_mm: 0.75            # width of the raised lead line from a key to its area
   - stage: outline-paper
     format: svg+pdf
   - stage: mesh

@@ -6,9 +6,9 @@ description: Outlines and a different texture per area, as a relief and swell-pa
 # From an edge drawing (areas) or from a painting alone (clusters, segment: section 3.1).
 sources: [edges, image]
 aliases:
-  line_mm: [pattern-relief.line_mm, pattern-paper.line_mm]
-  gap_mm: [pattern-relief.gap_mm, pattern-paper.gap_mm]
-  frame: [pattern-relief.frame, pattern-paper.frame]
+  line_mm: [pattern-relief.line_mm, pattern-page.line_mm]
+  gap_mm: [pattern-relief.gap_mm, pattern-page.gap_mm]
+  frame: [pattern-relief.frame, pattern-page.frame]
 stages:
   - stage: areas
     source: edges
@@ -42,8 +42,11 @@ stages:
       base_mm: 2.0
       smooth_mm: 0.15
       frame: true
-  - stage: pattern-paper
-    format: svg+pdf
+  - stage: labels
+    params:
+      show: both               # braille for the finger, print for a sighted helper, or both
+      table: null              # braille table: by the spec's language (en: ueb-grade1, built in)
+  - stage: pattern-page
     params:
       page: a4
       margin_mm: 15.0
@@ -51,6 +54,10 @@ stages:
       gap_mm: 2.0
       min_width_mm: 0.5        # texture elements an edge cuts thinner than this are left out
       frame: true
+      label_clearance_mm: 3.0  # free paper around a label's braille, lines and textures kept off
+      lead_mm: 0.75            # width of the raised lead line from a key to its area
+  - stage: pattern-paper
+    format: svg+pdf
   - stage: mesh
     format: stl+3mf
     params:

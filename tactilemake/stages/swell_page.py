@@ -113,12 +113,14 @@ def pattern_shapes(
     *,
     gap_mm: float,
     min_width_mm: float,
+    keep_out: Any = None,
 ) -> dict[int, Any]:
     """Label -> the raised texture of that area on the page.
 
     ``areas`` are the area shapes in picture mm; each is placed on the page and loses what
     lies within ``gap_mm`` of the ``outline`` (page shapes), so the texture keeps that gap to
-    the outlines exactly; elements cut thinner than ``min_width_mm`` are dropped.
+    the outlines exactly; elements cut thinner than ``min_width_mm`` are dropped. A texture
+    runs nowhere in ``keep_out`` either (page shapes: the labels and their clearance).
     """
     import shapely
     from shapely import affinity
@@ -126,6 +128,8 @@ def pattern_shapes(
     from tactilemake.stages.textures import texture, texture_in
 
     keep_off = outline.buffer(gap_mm, quad_segs=8)
+    if keep_out is not None and not keep_out.is_empty:
+        keep_off = shapely.union(keep_off, keep_out)
     out: dict[int, Any] = {}
     for k in sorted(areas):
         placed = affinity.affine_transform(areas[k], [fit.scale, 0, 0, fit.scale, *fit.offset_mm])

@@ -42,6 +42,7 @@ MODULES = (
     "tactilemake.tasks.outline_paper",
     "tactilemake.tasks.textures",
     "tactilemake.tasks.pattern_relief",
+    "tactilemake.tasks.pattern_page",
     "tactilemake.tasks.pattern_paper",
     "tactilemake.tasks.planes",
     "tactilemake.tasks.cam",
