@@ -44,7 +44,7 @@ class PageLabels:
         """Note the counts, warn about the labels left out."""
         if not self.placed and not self.unplaced:
             return
-        keyed = [p for p in self.placed if not p.inline and p.drawn]
+        keyed = sorted((p for p in self.placed if p.key and p.drawn), key=lambda p: (len(p.key), p.key))
         inline = sum(p.inline for p in self.placed)
         ctx.note(
             f"labels: {inline} inside their areas, {len(keyed)} by a key"
