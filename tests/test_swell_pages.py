@@ -263,10 +263,7 @@ def test_textures_keep_clear_of_the_labels_on_a_pattern_page():
             assert texture.distance(lead) >= 2.0 - 1e-6  # the texture's gap to any line
     # The key page holds the textures' swatches and, below them, the label's key.
     key_paths = _paths(pages.key_svg)
-    assert {"swatch-lines_0", "swatch-grid", "swatch-lines_45", "key:speck", "braille:speck"} == set(
-        key_paths
-    )
-    swatch_bottom = max(
-        max(r[:, 1].max() for r in key_paths[f"swatch-{t}"]) for t in ("lines_0", "grid", "lines_45")
-    )
+    swatches = [f"swatch-{t}" for t in ("lines_0", "grid", "lines_45")]  # frames, then textures
+    assert {*swatches, *(f"texture:{s}" for s in swatches), "key:speck", "braille:speck"} == set(key_paths)
+    swatch_bottom = max(max(r[:, 1].max() for r in key_paths[s]) for s in swatches)
     assert min(r[:, 1].min() for r in key_paths["key:speck"]) > swatch_bottom

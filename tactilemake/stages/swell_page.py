@@ -156,7 +156,8 @@ def key_layout(
     gap_mm: float,
     min_width_mm: float,
 ) -> tuple[list[tuple[str, Any]], list[tuple[float, float, float, str]]]:
-    """The key page: one row per texture, a framed swatch of it and the names of its areas.
+    """The key page: one row per texture, a framed swatch of it (``swatch-<texture>`` the frame,
+    ``texture:swatch-<texture>`` the texture in it) and the names of its areas.
 
     ``entries`` are (texture, area names). Returns the raised shapes (id, geometry) and the
     text lines (x, y, size, text), all in page mm; names that do not fit end in "and N more".
@@ -184,12 +185,8 @@ def key_layout(
         box = shapely.box(x0, y0, x0 + sw, y0 + sh)
         frame = box.difference(box.buffer(-line_mm, join_style="mitre"))
         inner = box.buffer(-(line_mm + gap_mm), join_style="mitre")
-        shapes.append(
-            (
-                f"swatch-{name}",
-                shapely.union_all([frame, texture_in(texture(name), inner, min_width_mm=min_width_mm)]),
-            )
-        )
+        shapes.append((f"swatch-{name}", frame))
+        shapes.append((f"texture:swatch-{name}", texture_in(texture(name), inner, min_width_mm=min_width_mm)))
         words = [f"{name}:", *[f"{a}," for a in areas[:-1]], *areas[-1:]]
         lines: list[str] = []
         current = ""

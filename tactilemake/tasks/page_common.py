@@ -98,7 +98,11 @@ def page_labels(
     regions, origin = page_regions(areas.labels, areas.pixel_mm, fit, GRID_MM)
     blocked = raster_shapes(outline, regions.shape, origin, GRID_MM)
     names = {k: n for k, n in enumerate(areas.names, start=1)}
-    placed = place_labels(regions, names, wanted, GRID_MM, blocked, cells=cells, clearance_mm=clearance_mm)
+    # The grid's clearance is measured between cell centres: one cell more keeps the true
+    # distance from the braille to the drawn lines at clearance_mm or more.
+    placed = place_labels(
+        regions, names, wanted, GRID_MM, blocked, cells=cells, clearance_mm=clearance_mm + GRID_MM
+    )
     braille, printed = labels.show in ("braille", "both"), labels.show in ("print", "both")
     marks = label_marks(placed, origin, cells=cells, lead_mm=lead_mm, braille=braille)
     texts = label_texts(placed, origin, text_mm=TEXT_MM, braille=braille) if printed else []

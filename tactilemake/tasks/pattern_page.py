@@ -104,7 +104,12 @@ def run(
         *((f"texture:{names[k - 1]}", filled[k]) for k in sorted(filled)),
         *placed.marks,
     ]
-    measures: dict[str, Any] = {"scale": f"{fit.scale:.4f}", "page": params.page}
+    measures: dict[str, Any] = {
+        "scale": f"{fit.scale:.4f}",
+        "page": params.page,
+        # which texture each texture shape is (the design-rule check counts distinct ones)
+        "texture_patterns": {f"texture:{names[k - 1]}": textures.textures[k - 1] for k in sorted(filled)},
+    }
     if placed.placed or placed.unplaced:
         measures["labels"] = placed.measures()
     return TactileDrawing.from_geometry(
