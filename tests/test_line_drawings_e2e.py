@@ -74,6 +74,9 @@ def check_files(folder: Path, page_mm: list[float]) -> None:
         assert im.width == 1200
         ink = float((np.asarray(im.convert("L")) < 128).mean())
     assert 0.01 < ink < 0.5  # something raised, mostly paper
+    drc = json.loads((folder / "drc.json").read_text())  # the design-rule check passed
+    assert drc["medium"] == "swell-paper" and drc["passed"] and drc["errors"] == 0
+    assert drc["measured"]["thinnest_line_mm"] >= 0.5 - 0.1  # within a pixel of 0.1 mm
 
 
 @pytest.mark.slow
@@ -118,14 +121,14 @@ def test_chair_and_table_meet_the_goals(tmp_path, cli):
         check_files(tmp_path / "out" / spec / "tactile-line-drawing", m["page_mm"])
         bana = manifest(tmp_path, spec, "bana-views")
         assert bana["kind"] == "bana-views"
-        assert bana["smallest_gap_mm"] >= 3.0 - 1e-3
+        assert bana["smallest_gap_mm"] >= 3.2 - 1e-3
         assert set(bana["views"]) == {"front", "side"}
         assert set(bana["textures"]) == set(m["parts"])
         check_files(tmp_path / "out" / spec / "bana-views", bana["page_mm"])
     # The chair's touching parts differ in texture: the seat and each leg.
     textures = manifest(tmp_path, "chair", "bana-views")["textures"]
     assert all(textures[leg] != textures["seat"] for leg in chair["parts"] if leg.startswith("leg"))
-    assert cli("-C", str(tmp_path), "build").out.endswith("built 0, up to date 10, failed 0\n")
+    assert cli("-C", str(tmp_path), "build").out.endswith("built 0, up to date 14, failed 0\n")
 
 
 @pytest.mark.slow
@@ -134,7 +137,14 @@ def test_same_spec_gives_the_same_bytes(tmp_path, cli):
         project_with(tmp_path / side, "lamp", ("tactile-line-drawing",))
         assert cli("-C", str(tmp_path / side), "build").code == 0
     a, b = (tree_bytes(tmp_path / s / "out" / "lamp" / "tactile-line-drawing") for s in ("a", "b"))
-    assert a == b and set(a) == {"drawing.svg", "drawing.pdf", "preview.png", "manifest.json"}
+    assert a == b and set(a) == {
+        "drawing.svg",
+        "drawing.pdf",
+        "preview.png",
+        "manifest.json",
+        "drc.json",
+        "drc.png",
+    }
 
 
 def test_part_order_names_parts_of_the_scene(tmp_path, cli):

@@ -24,6 +24,8 @@ SAMPLES_PER_MM = 4
 VIEW_GAP_MM = 15.0
 LABEL_GAP_MM = 4.0
 PRINT_MM = 4.0
+#: The narrowest raised line (BANA): thinner slivers are dropped.
+MIN_LINE_MM = 0.5
 
 
 @dataclass(frozen=True)
@@ -62,6 +64,7 @@ def bana_views(
     from tactilemake.stages.braille_label import LINE_MM, braille_dots, braille_width_mm
     from tactilemake.stages.mesh_samples import sample_surface, triangle_areas
     from tactilemake.stages.page_layout import PAGES
+    from tactilemake.stages.page_rules import close_slits, drop_slivers
     from tactilemake.stages.part_contacts import find_contacts
     from tactilemake.stages.part_outlines import outlines_and_gaps, smallest_gap
     from tactilemake.stages.textures import texture, texture_in
@@ -129,6 +132,7 @@ def bana_views(
     texts: list[tuple[float, float, float, str]] = []
     view_measures: dict[str, dict[str, Any]] = {}
     raised_all = []
+    patterns: dict[str, str] = {}  # texture shape id -> its texture (drc-paper counts them)
     notes: list[str] = []
     px = 1.0 / (SAMPLES_PER_MM * scale)
     for (label, (_, _, fwd)), (u0, _, _, v1), w in zip(frames, extents, widths, strict=True):
@@ -177,8 +181,12 @@ def bana_views(
         )
         part_measures = {}
         for k, i in zip(shown, ink, strict=True):
-            shapes.append((f"{label}-{names[k]}-outline", i.outline))
-            shapes.append((f"{label}-{names[k]}-texture", i.texture))
+            # Slivers and slits left by cutting parts back are too thin to feel (drc-paper).
+            outline = drop_slivers(i.outline, MIN_LINE_MM)
+            fill = drop_slivers(close_slits(outline, i.texture, MIN_LINE_MM), MIN_LINE_MM)
+            shapes.append((f"{label}-{names[k]}-outline", outline))
+            shapes.append((f"texture:{label}-{names[k]}", fill))
+            patterns[f"texture:{label}-{names[k]}"] = chosen[k]
             raised_all.append(shapely.union(i.outline, i.texture))
             part_measures[names[k]] = {
                 "texture": chosen[k],
@@ -202,7 +210,7 @@ def bana_views(
         texts.append((centre - 0.3 * PRINT_MM * len(label), top + PRINT_MM, PRINT_MM, label.upper()))
         bw = braille_width_mm(label)
         dots = braille_dots(label, centre - bw / 2, top + PRINT_MM + LABEL_GAP_MM)
-        shapes.append((f"{label}-braille", dots))
+        shapes.append((f"braille:{label}", dots))
         x += scale * w + VIEW_GAP_MM + outline_mm
     gaps = [float(v["smallest_gap_mm"]) for v in view_measures.values() if v["smallest_gap_mm"] is not None]
     measures: dict[str, Any] = {
@@ -210,6 +218,7 @@ def bana_views(
         "scale": round(scale, 6),
         "views": view_measures,
         "textures": dict(zip(names, chosen, strict=True)),
+        "texture_patterns": patterns,
         "smallest_gap_mm": min(gaps) if gaps else None,
         "goals": {"gap_mm": gap_mm},
         "notes": notes,

@@ -31,6 +31,7 @@ class DrawnPart:
     sections: int  # sections drawn (with a visible line)
     texture_spacing_mm: float | None  # smallest free space between two of its texture lines
     camera: dict[str, Any]  # view direction, up, rotation, skeleton: for the manifest
+    region: Any = None  # shapely geometry, page mm: what of the part's silhouette is seen
 
 
 @dataclass(frozen=True)
@@ -217,6 +218,12 @@ def draw_parts(
             "parts touching nothing joined to the nearest part: "
             + ", ".join(f"{'-'.join(c['parts'])} ({c['bridged_mm']:g} mm apart)" for c in near)
         )
+    # What is seen of each part: its silhouette less those of the parts in front (labels go there).
+    seen: list[Any] = [None] * n
+    front = shapely.Polygon()
+    for k in reversed(layering):
+        seen[k] = sils[k].difference(front) if not front.is_empty else sils[k]
+        front = shapely.union(front, sils[k])
     parts = []
     for k in range(n):
         sp = smallest_spacing(ink[k].texture_lines, line_mm=line_mm, reach_mm=3 * section_spacing_mm)
@@ -237,6 +244,7 @@ def draw_parts(
                     "skeleton_length_mm": round(cam.skeleton.length_mm, 3),
                     "rejected_axis": _vec(cam.axes[cam.rejected]),
                 },
+                seen[k],
             )
         )
     gap = smallest_gap([shapely.union(i.outline, i.texture) for i in ink], reach_mm=2 * gap_mm + outline_mm)

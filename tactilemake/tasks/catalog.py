@@ -48,6 +48,7 @@ MODULES = (
     "tactilemake.tasks.line_drawing",
     "tactilemake.tasks.drawing_paper",
     "tactilemake.tasks.bana_views",
+    "tactilemake.tasks.drc_paper",
 )
 ENTRY_POINTS = "tactilemake.stages"
 

@@ -56,6 +56,7 @@ check = check_part_order
 
 def run(ctx: TaskContext, params: Params, obj: PartedObject) -> TactileDrawing:
     from tactilemake.stages.line_drawing import draw_parts, measures
+    from tactilemake.stages.page_rules import close_slits, drop_slivers
 
     names = list(obj.names)
     order = ctx.values["part_order"]
@@ -88,9 +89,17 @@ def run(ctx: TaskContext, params: Params, obj: PartedObject) -> TactileDrawing:
             + "; part_order changes the layering"
         )
     shapes = []
+    # Cutting parts back against each other leaves slivers thinner than any line drawn, and a
+    # section line can run along its outline a hair apart: both are too thin to feel (drc-paper's
+    # line-width rule rejects them). Close the slits and drop the slivers.
+    narrowest = min(params.outline_mm, params.line_mm)
     for p in drawing.parts:
-        shapes.append((f"{p.name}-outline", p.outline))
-        shapes.append((f"{p.name}-texture", p.texture))
+        outline = drop_slivers(p.outline, narrowest)
+        texture = drop_slivers(close_slits(outline, p.texture, narrowest), narrowest)
+        shapes.append((f"{p.name}-outline", outline))
+        shapes.append((f"texture:{p.name}", texture))
+    # One texture on the page, whatever the part: its cross sections (for drc-paper's count).
+    figures["texture_patterns"] = {f"texture:{p.name}": "cross-sections" for p in drawing.parts}
     title = ctx.values["title"]
     return TactileDrawing.from_geometry(
         drawing.page_mm,
