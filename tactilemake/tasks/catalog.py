@@ -49,6 +49,7 @@ MODULES = (
     "tactilemake.tasks.drawing_paper",
     "tactilemake.tasks.bana_views",
     "tactilemake.tasks.drc_paper",
+    "tactilemake.tasks.labels",
 )
 ENTRY_POINTS = "tactilemake.stages"
 
