@@ -50,6 +50,7 @@ MODULES = (
     "tactilemake.tasks.line_drawing",
     "tactilemake.tasks.drawing_paper",
     "tactilemake.tasks.bana_views",
+    "tactilemake.tasks.drc_paper",
     "tactilemake.tasks.labels",
 )
 ENTRY_POINTS = "tactilemake.stages"
