@@ -48,6 +48,16 @@ stages:
       lead_mm: 0.75            # width of the raised lead line from a key to its area
   - stage: outline-paper
     format: svg+pdf
+  - stage: drc-paper             # design rules of the page (docs/design-rules-paper.md)
+    params:
+      min_line_mm: 0.5           # BANA: raised lines at least 0.5 mm wide
+      min_gap_mm: 3.0            # error below 3 mm of free paper between separate lines...
+      preferred_gap_mm: 3.175    # ...a warning below 1/8 in
+      max_textures: 5            # distinct area textures per page
+      min_texture_spacing_mm: 1.5
+      min_label_clearance_mm: 3.0  # braille at least 3 mm from any line
+      min_feature_mm: 3.0        # a separate raised shape at least 3 mm across
+      min_margin_mm: 10.0        # raised shapes and dots inside the page's margins
   - stage: mesh
     format: stl+3mf
     params:
