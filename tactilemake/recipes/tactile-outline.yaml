@@ -5,8 +5,8 @@ description: Raised-line drawing of the area outlines, as a relief and a swell-p
 # From an edge drawing (areas) or from a painting alone (clusters, segment: section 3.1).
 sources: [edges, image]
 aliases:
-  line_mm: [outline-relief.line_mm, outline-paper.line_mm]
-  frame: [outline-relief.frame, outline-paper.frame]
+  line_mm: [outline-relief.line_mm, outline-page.line_mm]
+  frame: [outline-relief.frame, outline-page.frame]
 stages:
   - stage: areas
     source: edges
@@ -34,13 +34,30 @@ stages:
       base_mm: 2.0             # thickness of the plate
       smooth_mm: 0.15          # Gaussian sigma that rounds the lines' edges
       frame: true              # a raised frame along the inside of the picture's edge
-  - stage: outline-paper
-    format: svg+pdf
+  - stage: labels
+    params:
+      show: both               # braille for the finger, print for a sighted helper, or both
+      table: null              # braille table: by the spec's language (en: ueb-grade1, built in)
+  - stage: outline-page
     params:
       page: a4                 # a4, a3 or braille (11 x 11.5 in); landscape where that fits larger
       margin_mm: 15.0
       line_mm: 1.0             # on the page: the picture is scaled to fit, the lines are not
       frame: true
+      label_clearance_mm: 3.0  # free paper around a label's braille (BANA: >= 3 mm from any line)
+      lead_mm: 0.75            # width of the raised lead line from a key to its area
+  - stage: outline-paper
+    format: svg+pdf
+  - stage: drc-paper             # design rules of the page (docs/design-rules-paper.md)
+    params:
+      min_line_mm: 0.5           # BANA: raised lines at least 0.5 mm wide
+      min_gap_mm: 3.0            # error below 3 mm of free paper between separate lines...
+      preferred_gap_mm: 3.175    # ...a warning below 1/8 in
+      max_textures: 5            # distinct area textures per page
+      min_texture_spacing_mm: 1.5
+      min_label_clearance_mm: 3.0  # braille at least 3 mm from any line
+      min_feature_mm: 3.0        # a separate raised shape at least 3 mm across
+      min_margin_mm: 10.0        # raised shapes and dots inside the page's margins
   - stage: mesh
     format: stl+3mf
     params:

@@ -113,12 +113,14 @@ def pattern_shapes(
     *,
     gap_mm: float,
     min_width_mm: float,
+    keep_out: Any = None,
 ) -> dict[int, Any]:
     """Label -> the raised texture of that area on the page.
 
     ``areas`` are the area shapes in picture mm; each is placed on the page and loses what
     lies within ``gap_mm`` of the ``outline`` (page shapes), so the texture keeps that gap to
-    the outlines exactly; elements cut thinner than ``min_width_mm`` are dropped.
+    the outlines exactly; elements cut thinner than ``min_width_mm`` are dropped. A texture
+    runs nowhere in ``keep_out`` either (page shapes: the labels and their clearance).
     """
     import shapely
     from shapely import affinity
@@ -126,6 +128,8 @@ def pattern_shapes(
     from tactilemake.stages.textures import texture, texture_in
 
     keep_off = outline.buffer(gap_mm, quad_segs=8)
+    if keep_out is not None and not keep_out.is_empty:
+        keep_off = shapely.union(keep_off, keep_out)
     out: dict[int, Any] = {}
     for k in sorted(areas):
         placed = affinity.affine_transform(areas[k], [fit.scale, 0, 0, fit.scale, *fit.offset_mm])
@@ -152,7 +156,8 @@ def key_layout(
     gap_mm: float,
     min_width_mm: float,
 ) -> tuple[list[tuple[str, Any]], list[tuple[float, float, float, str]]]:
-    """The key page: one row per texture, a framed swatch of it and the names of its areas.
+    """The key page: one row per texture, a framed swatch of it (``swatch-<texture>`` the frame,
+    ``texture:swatch-<texture>`` the texture in it) and the names of its areas.
 
     ``entries`` are (texture, area names). Returns the raised shapes (id, geometry) and the
     text lines (x, y, size, text), all in page mm; names that do not fit end in "and N more".
@@ -180,12 +185,8 @@ def key_layout(
         box = shapely.box(x0, y0, x0 + sw, y0 + sh)
         frame = box.difference(box.buffer(-line_mm, join_style="mitre"))
         inner = box.buffer(-(line_mm + gap_mm), join_style="mitre")
-        shapes.append(
-            (
-                f"swatch-{name}",
-                shapely.union_all([frame, texture_in(texture(name), inner, min_width_mm=min_width_mm)]),
-            )
-        )
+        shapes.append((f"swatch-{name}", frame))
+        shapes.append((f"texture:swatch-{name}", texture_in(texture(name), inner, min_width_mm=min_width_mm)))
         words = [f"{name}:", *[f"{a}," for a in areas[:-1]], *areas[-1:]]
         lines: list[str] = []
         current = ""
