@@ -1,6 +1,6 @@
 """drc-cnc on a relief made here: a V-groove and a slot tighter than the finishing ball are
 reported at their place in mm, the fillet at the foot of a wall is not; flute length, stock and
-scallop rules; the stage writes drc.json and drc.png."""
+scallop rules; the stage writes drc-cnc.json and drc-cnc.png."""
 
 from __future__ import annotations
 
@@ -130,8 +130,8 @@ def test_the_stage_writes_drc_json_and_png_and_fails_on_errors(tmp_path):
     surface, paths = planned(tmp_path, "ball3")
     ctx = context(tmp_path / "out", "drc-cnc")
     drc_cnc.run(ctx, drc_cnc.Params(), surface, paths)
-    assert ctx.written == ["drc.json", "drc.png"]
-    report = json.loads((tmp_path / "out" / "drc.json").read_text())
+    assert ctx.written == ["drc-cnc.json", "drc-cnc.png"]
+    report = json.loads((tmp_path / "out" / "drc-cnc.json").read_text())
     assert report["passed"] is True and report["warnings"] == 2
     assert [v["at_mm"] for v in report["violations"]] == [[4.0, 4.9], [10.0, 4.9]]
     assert ctx.remarks[0] == (
@@ -140,7 +140,7 @@ def test_the_stage_writes_drc_json_and_png_and_fails_on_errors(tmp_path):
         "radius of 'ball3': the tools leave 3.91 mm of material over 5.0 mm²; finish with a smaller ball or "
         "widen the place",
     )
-    with Image.open(tmp_path / "out" / "drc.png") as image:
+    with Image.open(tmp_path / "out" / "drc-cnc.png") as image:
         assert image.size == (161, 100)
     strict = drc_cnc.Params(concave_level="error")
     with pytest.raises(

@@ -1,4 +1,4 @@
-"""drc-relief end to end on the tiny project's textured relief: drc.json and drc.png beside the
+"""drc-relief end to end on the tiny project's textured relief: drc-relief.json and drc-relief.png beside the
 solid, a design-rule warning printed with its place, and ``build --strict`` failing on it."""
 
 from __future__ import annotations
@@ -34,7 +34,7 @@ def test_a_design_rule_warning_is_listed_and_strict_fails_on_it(cli, textured):
     result = cli("-C", str(textured.root), "build")
     assert result.code == 0, result.out + result.err
     out = textured.root / "out" / "t" / "textured-relief"
-    report = json.loads((out / "drc.json").read_text())
+    report = json.loads((out / "drc-relief.json").read_text())
     assert (report["medium"], report["passed"], report["errors"], report["warnings"]) == (
         "relief",
         True,
@@ -43,7 +43,7 @@ def test_a_design_rule_warning_is_listed_and_strict_fails_on_it(cli, textured):
     )
     assert [r["rule"] for r in report["rules"]] == ["height-step", "thin-feature", "relief-depth", "bed-size"]
     assert report["measured"]["width_mm"] == 29.5 and report["measured"]["depth_mm"] == 19.5
-    with Image.open(out / "drc.png") as image:
+    with Image.open(out / "drc-relief.png") as image:
         assert image.size == (60, 40) and image.mode == "RGB"
     assert "note: specs/t.yaml: design-rule check (relief): 0 errors, 0 warnings" in result.out
     assert cli("-C", str(textured.root), "build", "--strict").code == 0
@@ -55,7 +55,7 @@ def test_a_design_rule_warning_is_listed_and_strict_fails_on_it(cli, textured):
     )
     result = cli("-C", str(textured.root), "build")
     assert result.code == 0, result.out + result.err
-    top = json.loads((out / "drc.json").read_text())["measured"]["height_mm"]
+    top = json.loads((out / "drc-relief.json").read_text())["measured"]["height_mm"]
     warning = (
         "warning: specs/t.yaml: design rule bed-size at (29.5, 19.5) mm on the picture: the solid, "
         f"29.5 x 19.5 x {top:.1f} mm, does not fit the 20 x 20 x 100 mm bed; print it in parts or scale it"

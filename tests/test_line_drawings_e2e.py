@@ -74,7 +74,7 @@ def check_files(folder: Path, page_mm: list[float]) -> None:
         assert im.width == 1200
         ink = float((np.asarray(im.convert("L")) < 128).mean())
     assert 0.01 < ink < 0.5  # something raised, mostly paper
-    drc = json.loads((folder / "drc.json").read_text())  # the design-rule check passed
+    drc = json.loads((folder / "drc-paper.json").read_text())  # the design-rule check passed
     assert drc["medium"] == "swell-paper" and drc["passed"] and drc["errors"] == 0
     assert drc["measured"]["thinnest_line_mm"] >= 0.5 - 0.1  # within a pixel of 0.1 mm
 
@@ -142,8 +142,8 @@ def test_same_spec_gives_the_same_bytes(tmp_path, cli):
         "drawing.pdf",
         "preview.png",
         "manifest.json",
-        "drc.json",
-        "drc.png",
+        "drc-paper.json",
+        "drc-paper.png",
     }
 
 

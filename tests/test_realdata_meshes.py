@@ -149,8 +149,8 @@ def test_bas_relief_of_a_real_multi_part_model(built):
         "relief.3mf",
         "mesh.json",
         "shaded.png",
-        "drc.json",
-        "drc.png",
+        "drc-relief.json",
+        "drc-relief.png",
     }
 
 

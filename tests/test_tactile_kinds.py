@@ -53,8 +53,8 @@ def test_a_build_makes_every_file_of_the_three_kinds(tactile, cli):
     assert result.code == 0, result.out + result.err
     out = tactile.root / "out" / "t"
     assert sorted(p.name for p in (out / "tactile-outline").iterdir()) == [
-        "drc.json", "drc.png", "mesh.json", "outline.pdf", "outline.svg", "relief.3mf", "relief.stl",
-        "shaded.png",
+        "drc-paper.json", "drc-paper.png", "drc-relief.json", "drc-relief.png", "mesh.json", "outline.pdf",
+        "outline.svg", "relief.3mf", "relief.stl", "shaded.png",
     ]  # fmt: skip
     assert {"pattern.svg", "key.svg", "pattern.pdf"} <= {
         p.name for p in (out / "texturised-pattern").iterdir()

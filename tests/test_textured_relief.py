@@ -44,9 +44,9 @@ def test_build_writes_a_watertight_relief(cli, textured):
     assert list(result.statuses()) == TASKS
     out = textured.root / "out" / "t" / "textured-relief"
     assert sorted(p.name for p in out.iterdir()) == [
-        "drc.json", "drc.png", "mesh.json", "relief.3mf", "relief.stl", "shaded.png",
+        "drc-relief.json", "drc-relief.png", "mesh.json", "relief.3mf", "relief.stl", "shaded.png",
     ]  # fmt: skip
-    assert json.loads((out / "drc.json").read_text())["passed"] is True
+    assert json.loads((out / "drc-relief.json").read_text())["passed"] is True
     mesh = json.loads((out / "mesh.json").read_text())
     assert mesh["manifold"] is True
     # 60 x 40 samples at 0.5 mm; the top reaches base 5 + relief 10 (+ texture, at most 0.3 * 5.25).

@@ -3,8 +3,9 @@
 Every output kind has a design-rule stage (``drc-paper``, ``drc-relief``, ``drc-laser``,
 ``drc-cnc``, ...) that measures its outputs against the tactile guidelines and the machine's
 limits, with the numbers from the recipe. A stage returns :class:`Violation` records and the
-figures it measured; :func:`report` turns them into the output folder's ``drc.json`` (read by the
-build report ``out/index.html``), a warning per warning, and a failed task when there is an error.
+figures it measured; ``tasks.drc_common.finish`` turns them into the output folder's
+``<stage>.json`` (``drc-paper.json``, ``drc-relief.json``...: read by the build report
+``out/index.html``), a warning per warning, and a failed task when there is an error.
 
 Places are millimetres in the output's own frame, x right and y down from the top-left corner
 of the page, picture or sheet the ``frame`` names (``"page"``, ``"picture"``, ``"sheet 2"``...),
@@ -19,7 +20,7 @@ from typing import Any, Literal
 
 Severity = Literal["error", "warning"]
 
-#: drc.json's format version (raise it when a field changes meaning).
+#: The report's format version (raise it when a field changes meaning).
 FORMAT = 1
 
 
@@ -91,7 +92,7 @@ class Result:
 
 
 def dumps(result: Result) -> str:
-    """drc.json's text: sorted keys, fixed rounding, so equal results give equal bytes."""
+    """The report's text: sorted keys, fixed rounding, so equal results give equal bytes."""
     return json.dumps(result.to_json(), indent=1, sort_keys=True, ensure_ascii=False) + "\n"
 
 
@@ -103,5 +104,6 @@ def summary(result: Result) -> list[str]:
     """The lines a build prints for ``result``: the first :data:`SHOWN` violations, then a count."""
     lines = [v.line() for v in result.violations[:SHOWN]]
     if len(result.violations) > SHOWN:
-        lines.append(f"... and {len(result.violations) - SHOWN} more places (drc.json lists them all)")
+        more = len(result.violations) - SHOWN
+        lines.append(f"... and {more} more places (the stage's JSON report lists them all)")
     return lines

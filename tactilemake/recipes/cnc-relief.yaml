@@ -47,7 +47,7 @@ stages:
     format: linuxcnc           # or grbl
     params:
       preview_px: 2000         # long side of carve.png
-  - stage: drc-cnc                # design rules (docs/design-rules-solid.md): drc.json, drc.png
+  - stage: drc-cnc                # design rules (docs/design-rules-solid.md): drc-cnc.json, drc-cnc.png
     params:
       concave_height_mm: 0.25    # material left beyond the smallest ball's fillet (warning)
       concave_area_mm2: 1.0      # ... over at least this area

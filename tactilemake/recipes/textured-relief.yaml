@@ -32,7 +32,7 @@ stages:
     format: png
     params:
       preview_px: 2000         # long side of the shaded preview
-  - stage: drc-relief             # design rules (docs/design-rules-solid.md): drc.json, drc.png
+  - stage: drc-relief             # design rules (docs/design-rules-solid.md): drc-relief.json, drc-relief.png
     params:
       min_step_mm: 0.25          # a step between plateaus lower than this is not felt (warning)
       min_feature_mm: 0.5        # ridges and peaks narrower than the nozzle or tool (warning)

@@ -1,7 +1,7 @@
 """The overlay of a design-rule check: each violation marked on a grey picture of the output.
 
 Errors are drawn as a ring with a cross, warnings as a square, each with its number in the
-list of ``drc.json``, so the marks read without colour (red and orange only repeat it).
+list of the stage's JSON report, so the marks read without colour (red and orange only repeat it).
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 Rules (docs/design-rules-solid.md): concave places tighter than the finishing ball (material the
 tools cannot reach, beyond the fillet a ball leaves at the foot of any wall), cuts deeper than a
 tool's flutes, the stock against the relief, and the finishing stepover's scallops. Writes
-``drc.json`` and ``drc.png`` (the violations on a hillshade of the target surface) through
+``drc-cnc.json`` and ``drc-cnc.png`` (the violations on a hillshade of the target surface) through
 :func:`tactilemake.tasks.drc_common.finish`.
 """
 
@@ -15,13 +15,13 @@ from tactilemake.core.surface import ReliefSurface
 from tactilemake.core.toolpath import Toolpaths
 from tactilemake.speclang.model import PositiveCount, PositiveMM, StageParams, at_most
 from tactilemake.tasks.base import TaskContext, identity_values
-from tactilemake.tasks.drc_common import TARGETS as DRC_TARGETS
+from tactilemake.tasks.drc_common import targets
 from tactilemake.tasks.drc_relief import RuleLevel
 
 NAME = "drc-cnc"
-DOC = "design-rule check of a CNC job: unreachable concave places, flute length, stock -> drc.json, drc.png"
+DOC = "design-rule check of a CNC job: unreachable concave places, flute length, stock -> JSON + PNG"
 READS = (ReliefSurface, Toolpaths)
-TARGETS = DRC_TARGETS
+TARGETS = targets(NAME)
 
 
 class Params(StageParams):
@@ -37,7 +37,7 @@ class Params(StageParams):
     #: scallop: the cusp a finishing ball leaves between its raster lines on a flat floor.
     scallop_level: RuleLevel = "warning"
     max_scallop_mm: PositiveMM = 0.05
-    #: Long side of drc.png.
+    #: Long side of drc-cnc.png.
     drc_px: Annotated[PositiveCount, at_most(20000)] = 2000
 
 

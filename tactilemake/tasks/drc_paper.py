@@ -1,7 +1,7 @@
 """Writer ``drc-paper``: the design-rule check of a swell-paper page (any TactileDrawing): line
 width, gaps, texture count and spacing, label clearance, smallest feature and margins, with the
 numbers and levels from the recipe (rules in ``stages.page_rules``, docs/design-rules-paper.md).
-Writes ``drc.json`` and the overlay ``drc.png``; an error fails the task, a warning is listed."""
+Writes ``drc-paper.json`` and the overlay ``drc-paper.png``; an error fails the task, a warning is listed."""
 
 from __future__ import annotations
 
@@ -10,14 +10,13 @@ from typing import Annotated, Any
 from tactilemake.core.drawing import TactileDrawing
 from tactilemake.speclang.model import PositiveCount, PositiveMM, StageParams, at_least, at_most
 from tactilemake.tasks.base import TaskContext
-from tactilemake.tasks.drc_common import TARGETS as DRC_TARGETS
-from tactilemake.tasks.drc_common import Level
+from tactilemake.tasks.drc_common import Level, targets
 
 NAME = "drc-paper"
-DOC = "tactile drawing -> design-rule check of the swell-paper page: drc.json, drc.png overlay"
+DOC = "tactile drawing -> design-rule check of the swell-paper page: drc-paper.json, drc-paper.png overlay"
 READS = (TactileDrawing,)
-TARGETS = DRC_TARGETS
-#: Page mm per pixel of the overlay drc.png.
+TARGETS = targets(NAME)
+#: Page mm per pixel of the overlay drc-paper.png.
 OVERLAY_MM = 0.2
 
 

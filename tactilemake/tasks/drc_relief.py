@@ -2,8 +2,8 @@
 
 Rules (docs/design-rules-solid.md): height steps too low to feel, raised features thinner than
 the nozzle or tool, tall vertical walls, the relief's depth, the solid against the printer's
-bed. Each rule's level (error, warning, off) and numbers are parameters. Writes ``drc.json`` and
-``drc.png`` (the violations on a hillshade of the surface) through
+bed. Each rule's level (error, warning, off) and numbers are parameters. Writes ``drc-relief.json`` and
+``drc-relief.png`` (the violations on a hillshade of the surface) through
 :func:`tactilemake.tasks.drc_common.finish`.
 """
 
@@ -16,13 +16,12 @@ from pydantic import BeforeValidator, Field
 from tactilemake.core.surface import ReliefSurface
 from tactilemake.speclang.model import NonNegativeMM, PositiveCount, PositiveMM, StageParams, at_most
 from tactilemake.tasks.base import TaskContext, identity_values
-from tactilemake.tasks.drc_common import TARGETS as DRC_TARGETS
-from tactilemake.tasks.drc_common import Level
+from tactilemake.tasks.drc_common import Level, targets
 
 NAME = "drc-relief"
-DOC = "design-rule check of a relief: height steps, thin features, walls, depth, bed -> drc.json, drc.png"
+DOC = "design-rule check of a relief: height steps, thin features, walls, depth, bed -> JSON + PNG"
 READS = (ReliefSurface,)
-TARGETS = DRC_TARGETS
+TARGETS = targets(NAME)
 
 Degrees = Annotated[float, Field(gt=0, lt=90)]
 
@@ -68,7 +67,7 @@ class Params(StageParams):
     bed_x_mm: PositiveMM = 250.0
     bed_y_mm: PositiveMM = 210.0
     bed_z_mm: PositiveMM = 210.0
-    #: Long side of drc.png.
+    #: Long side of drc-relief.png.
     drc_px: Annotated[PositiveCount, at_most(20000)] = 2000
 
 
