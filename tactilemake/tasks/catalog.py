@@ -48,6 +48,7 @@ MODULES = (
     "tactilemake.tasks.line_drawing",
     "tactilemake.tasks.drawing_paper",
     "tactilemake.tasks.bana_views",
+    "tactilemake.tasks.labels",
     "tactilemake.tasks.drc_relief",
     "tactilemake.tasks.drc_cnc",
 )
