@@ -10,6 +10,9 @@ stages:
     params:
       tolerance_mm: 0.05         # CAD tessellation: triangles within this of the true surface
       angular_tolerance_deg: 5
+  - stage: labels               # the parts' label: texts in braille (docs/labels.md)
+    params:
+      show: both                 # braille, print (for a sighted helper) or both
   - stage: line-drawing
     params:
       page: a4                   # a4, letter or braille (11 x 11.5 in); landscape where larger
@@ -19,6 +22,8 @@ stages:
       line_mm: 0.5               # cross-section texture lines
       section_spacing_mm: 5.0    # between neighbouring sections along a skeleton (>= 2.5)
       texture_gap_mm: 2.5        # least free space between two texture lines (BANA 2-3 mm)
+      label_clearance_mm: 3.0    # braille at least 3 mm from any line, else a key
+      dot_base_mm: 1.44          # braille dot (printed disc) diameter
   - stage: drawing-paper
     format: svg+pdf
     params:

@@ -17,6 +17,10 @@ MarginMM = Annotated[NonNegativeMM, at_most(60.0)]
 LineMM = Annotated[PositiveMM, at_least(0.5), at_most(5.0)]
 #: Flat paper between two raised elements: BANA's 2-3 mm at least.
 GapMM = Annotated[PositiveMM, at_least(2.0), at_most(20.0)]
+#: Free paper between a braille label and any line: BANA's 3 mm at least.
+LabelClearanceMM = Annotated[PositiveMM, at_least(3.0), at_most(20.0)]
+#: A braille dot's base (on swell paper: the printed disc); BANA 1.44 mm, swell paper up to 1.6.
+DotBaseMM = Annotated[PositiveMM, at_least(1.0), at_most(2.0)]
 
 #: The spec's own layering of the parts, farthest first (every part once), instead of the master
 #: camera's depth order: ``part_order: [back, seat, leg_back_left, ...]``.

@@ -101,11 +101,8 @@ def check_drawing(drawing: TactileDrawing, params: Params) -> tuple[Any, Any, fl
         rules,
         patterns=dict(patterns) if isinstance(patterns, dict) else None,
     )
-    key_shapes = tuple(getattr(drawing, "key_shapes", ()))
-    if key_shapes:
-        import shapely
-
-        keyed = [(i, shapely.from_wkt(wkt)) for i, wkt in key_shapes]
+    if drawing.key_shapes:
+        keyed = drawing.key_geometries()
         more = check_page(keyed, drawing.page_mm, None, px, rules, frame="key page")
         counts = {r.rule: r.violations for r in more.rules}
         result = Result(

@@ -8,12 +8,16 @@ from typing import Annotated, Any
 
 from tactilemake.core.drawing import TactileDrawing
 from tactilemake.core.errors import InputProblem
+from tactilemake.core.labelset import LabelSet
 from tactilemake.core.parts import PartedObject
 from tactilemake.speclang.model import PositiveMM, StageParams, at_least, at_most
 from tactilemake.tasks.base import TaskContext
+from tactilemake.tasks.drawing_labels import label_parts
 from tactilemake.tasks.drawing_params import (
     PART_ORDER_FIELD,
+    DotBaseMM,
     GapMM,
+    LabelClearanceMM,
     LineMM,
     MarginMM,
     Page,
@@ -22,7 +26,7 @@ from tactilemake.tasks.drawing_params import (
 
 NAME = "line-drawing"
 DOC = "part meshes -> multi-projection tactile line drawing with cross-section textures, on a page"
-READS = (PartedObject,)
+READS = (PartedObject, LabelSet)
 MAKES = TactileDrawing
 SPEC_FIELDS = {"part_order": PART_ORDER_FIELD}
 
@@ -44,6 +48,10 @@ class Params(StageParams):
     texture_gap_mm: Annotated[PositiveMM, at_least(2.5), at_most(20.0)] = 2.5
     #: Surfaces of two parts closer than this touch (object mm); default 1 % of the object's size.
     contact_mm: Annotated[PositiveMM, at_most(1000.0)] | None = None
+    #: Free paper between a part's braille label and any line (BANA: 3 mm), else a key.
+    label_clearance_mm: LabelClearanceMM = 3.0
+    #: Diameter of a braille dot's printed disc (BANA dot base: 1.44 mm).
+    dot_base_mm: DotBaseMM = 1.44
 
 
 def values(spec: Any) -> dict[str, Any]:
@@ -54,7 +62,7 @@ def values(spec: Any) -> dict[str, Any]:
 check = check_part_order
 
 
-def run(ctx: TaskContext, params: Params, obj: PartedObject) -> TactileDrawing:
+def run(ctx: TaskContext, params: Params, obj: PartedObject, labels: LabelSet) -> TactileDrawing:
     from tactilemake.stages.line_drawing import draw_parts, measures
     from tactilemake.stages.page_rules import close_slits, drop_slivers
 
@@ -100,11 +108,25 @@ def run(ctx: TaskContext, params: Params, obj: PartedObject) -> TactileDrawing:
         shapes.append((f"texture:{p.name}", texture))
     # One texture on the page, whatever the part: its cross sections (for drc-paper's count).
     figures["texture_patterns"] = {f"texture:{p.name}": "cross-sections" for p in drawing.parts}
+    placed = label_parts(
+        ctx,
+        labels,
+        drawing.page_mm,
+        [(p.name, p.region) for p in drawing.parts],
+        shapes,
+        [],
+        margin_mm=params.margin_mm,
+        clearance_mm=params.label_clearance_mm,
+        dot_base_mm=params.dot_base_mm,
+    )
+    figures["labels"] = placed.figures()
     title = ctx.values["title"]
     return TactileDrawing.from_geometry(
         drawing.page_mm,
-        shapes,
-        [],
+        placed.shapes,
+        placed.texts,
         f"{title}: tactile line drawing, {len(names)} parts, each from its own view, cross-section textures",
         figures,
+        placed.key_shapes,
+        placed.key_texts,
     )
