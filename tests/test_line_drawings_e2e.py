@@ -144,6 +144,7 @@ def test_same_spec_gives_the_same_bytes(tmp_path, cli):
         "manifest.json",
         "drc.json",
         "drc.png",
+        "key.svg",  # the lamp's pole and bulb are keyed
     }
 
 
