@@ -66,6 +66,7 @@ def test_build_writes_the_layered_depth_diagram(cli, project):
         "(the guide says so)",
         "warning: specs/t.yaml: 2 pieces too small for an engraved number on either face: 1.2, 2.1; "
         "the sheet files and the guide's sheet maps name them by position",
+        "note: specs/t.yaml: design-rule check (laser): 0 errors, 0 warnings",
     ]
     assert lines[-1] == f"built {len(TASKS)}, up to date 0, failed 0"
     out = project.output
@@ -223,7 +224,7 @@ def test_rewriting_the_same_edge_image_changes_nothing(cli, built):
 
 def test_editing_the_title_rewrites_only_files_that_show_it(cli, built):
     built.edit("title: Test", "title: Madonna")
-    assert ran(cli, built) == ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest"]
+    assert ran(cli, built) == ["t:sheets", "t:layer-svgs", "t:guide", "t:drc-laser", "t:preview", "t:manifest"]
     assert built.manifest()["title"] == "Madonna"
 
 

@@ -10,6 +10,7 @@ aliases:
   cut_stroke_mm: [sheets.cut_stroke_mm, layer-svgs.cut_stroke_mm]
   engrave_stroke_mm: [sheets.engrave_stroke_mm, layer-svgs.engrave_stroke_mm]
   layer_mm: [layers.layer_mm, manifest.layer_mm]
+  spacing_mm: [nest.spacing_mm, drc-laser.spacing_mm]
 stages:
   - stage: areas
     source: edges
@@ -65,6 +66,15 @@ stages:
     params:
       page_width_mm: 297       # A4 landscape
       page_height_mm: 210
+  - stage: drc-laser
+    format: json
+    params:
+      min_feature_mm: 1.5      # no part of a piece narrower (the layers stage trims at this too)
+      min_piece_mm2: 4.0       # smallest piece worth cutting and gluing (a warning) ...
+      min_piece_width_mm: 1.5  # ... and its width across
+      engrave_margin_mm: 0.3   # engraved numbers and tags stay this far inside their piece
+      engrave_stroke_mm: 0.2
+      spacing_mm: 2.0          # the nest's spacing: cuts at least kerf + this apart
   - stage: preview
     format: png
     params:

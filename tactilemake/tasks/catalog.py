@@ -30,6 +30,7 @@ MODULES = (
     "tactilemake.tasks.sheets",
     "tactilemake.tasks.layer_svgs",
     "tactilemake.tasks.guide",
+    "tactilemake.tasks.drc_laser",
     "tactilemake.tasks.preview",
     "tactilemake.tasks.mesh",
     "tactilemake.tasks.shade",

@@ -124,11 +124,11 @@ def test_a_task_reads_the_spec_files_and_its_artifacts_each_with_the_receipt_tha
         ("  bg: [5, 5]", "  bg: {seed: [5, 5], min_layer: 1}", ["t:heights"]),
         ("  bg: [5, 5]", "  bg: [6, 5]", ["t:areas"]),
         ("pixel_mm: 0.5", "pixel_mm: 0.25", ["t:areas"]),
-        ("title: Test", "title: Other", ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest"]),
+        ("title: Test", "title: Other", ["t:sheets", "t:layer-svgs", "t:guide", "t:drc-laser", "t:preview", "t:manifest"]),
         (
             "title: Test",
             "title: Test\nartist: Anon",
-            ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest"],
+            ["t:sheets", "t:layer-svgs", "t:guide", "t:drc-laser", "t:preview", "t:manifest"],
         ),
         (
             # The sheet thickness sets the layers stage's default smallest feature too.
