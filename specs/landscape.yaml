@@ -53,5 +53,22 @@ depth:
   - "roof > wall"
   - "door > wall"
   - "window > wall"
+# Braille labels (UEB grade 1): a tag on each area's top piece where it fits with 3 mm
+# clearance, else a key letter there and the text on the key plate.
+language: en
+labels:
+  sky: Sky
+  sun: Sun
+  cloud: Cloud
+  far_hills: Far hills
+  near_hill: Near hill
+  meadow: Meadow
+  tree_left: Tree
+  tree_right: Tree
+  trunk_left: Trunk
+  roof: Roof
+  wall: House
+  door: Door
+  window: Window
 outputs:
   - kind: layered-depth-diagram

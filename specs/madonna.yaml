@@ -126,6 +126,19 @@ depth:
   - mary_hand_left > john_hair
   - mary_hand_left > mary_arm_left
   - mary_hand_right > christ_body
+# Braille labels of a few areas (the laser tags, issue 14); an area's own label: would give
+# the same, this table wins over it.
+labels:
+  sky: Sky
+  lake: Lake
+  meadow: Meadow
+  hills_near_right: Hills
+  rock: Rock
+  mary_face: Face of Mary
+  mary_dress: Red dress
+  mary_cloak: Blue cloak
+  mary_veil: Veil
+
 outputs:
   - kind: layered-depth-diagram
   # A relief to mill in Corian or cast (Reichinger et al. 2011, section 5): the same depth

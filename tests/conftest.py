@@ -45,6 +45,9 @@ TASKS = [
     "t:sheets",
     "t:layer-svgs",
     "t:guide",
+    "t:labels",
+    "t:label-tags",
+    "t:tag-files",
     "t:drc-laser",
     "t:preview",
     "t:manifest",
@@ -58,13 +61,17 @@ WARNINGS = [
 NOTES = [
     "note: specs/t.yaml: 1 of 4 pieces carry their number on the face that is glued down, because "
     "nothing above would hide it on top: 1.1; they are cut mirrored, turn them over before gluing "
-    "(the guide says so)",
-    "note: specs/t.yaml: design-rule check (laser): 0 errors, 0 warnings",
+    "(the guide says so)"
 ]
+#: What the design-rule check notes, after the warnings of the layers stage.
+DRC_NOTES = ["note: specs/t.yaml: design-rule check (laser): 0 errors, 0 warnings"]
+#: The tasks that nothing of an unlabelled spec's pieces or areas reaches: the labels (read from
+#: the spec alone) and the tag files (the tiny project has no labels, so no tags either way).
+UNLABELLED = ("t:labels", "t:tag-files")
 #: All that a build of the tiny project prints when every task is up to date.
 UP_TO_DATE = "".join(f"{w}\n" for w in WARNINGS) + f"built 0, up to date {len(TASKS)}, failed 0\n"
 #: The tasks among TASKS that write an output's files (the rest fill the shared build cache).
-WRITERS = ["t:sheets", "t:layer-svgs", "t:guide", "t:drc-laser", "t:preview", "t:manifest"]
+WRITERS = ["t:sheets", "t:layer-svgs", "t:guide", "t:tag-files", "t:drc-laser", "t:preview", "t:manifest"]
 
 
 def tiny_edges() -> np.ndarray:

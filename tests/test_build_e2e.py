@@ -15,6 +15,7 @@ import pytest
 from conftest import (
     HEIGHTS,
     TASKS,
+    UNLABELLED,
     UP_TO_DATE,
     WARNINGS,
     WRITERS,
@@ -194,7 +195,7 @@ def test_parallel_build_gives_the_same_bytes(cli, built, tmp_path):
 
 def test_editing_a_depth_arrow_keeps_the_segmentation(cli, built):
     built.edit('"box >2 bg"', '"box >3 bg"')
-    assert ran(cli, built) == TASKS[1:]
+    assert ran(cli, built) == [t for t in TASKS[1:] if t not in UNLABELLED]
     assert built.manifest()["heights"] == {"bg": 0, "right": 1, "box": 3}
 
 
@@ -202,7 +203,8 @@ def test_editing_pixel_mm_reruns_everything_that_reads_it(cli, built):
     built.edit("pixel_mm: 0.5", "pixel_mm: 0.25")
     # The relief is a height per pixel, the same at any pixel size: the preview that reads only
     # it is cut off (tests/engine/test_cutoff.py).
-    assert ran(cli, built) == [t for t in TASKS if t != "t:preview"]
+    # The tags (none) record the picture's size, which changes, so the tag files run too.
+    assert ran(cli, built) == [t for t in TASKS if t not in ("t:preview", "t:labels")]
     assert built.manifest()["size_mm"] == [15.0, 10.0]
 
 
@@ -212,7 +214,7 @@ def test_editing_the_edge_image_reruns_the_areas(cli, built):
     write_edges(built.edges, border)
     # The wall changes the area map (its cut bits), so every stage that reads it runs; the
     # pieces come out the same (a wall inside a flat area is not cut), so nothing after runs.
-    assert ran(cli, built) == ["t:areas", "t:heights", "t:relief", "t:layers"]
+    assert ran(cli, built) == ["t:areas", "t:heights", "t:relief", "t:layers", "t:label-tags"]
 
 
 def test_rewriting_the_same_edge_image_changes_nothing(cli, built):
@@ -224,7 +226,15 @@ def test_rewriting_the_same_edge_image_changes_nothing(cli, built):
 
 def test_editing_the_title_rewrites_only_files_that_show_it(cli, built):
     built.edit("title: Test", "title: Madonna")
-    assert ran(cli, built) == ["t:sheets", "t:layer-svgs", "t:guide", "t:drc-laser", "t:preview", "t:manifest"]
+    assert ran(cli, built) == [
+        "t:sheets",
+        "t:layer-svgs",
+        "t:guide",
+        "t:tag-files",
+        "t:drc-laser",
+        "t:preview",
+        "t:manifest",
+    ]
     assert built.manifest()["title"] == "Madonna"
 
 
@@ -273,7 +283,7 @@ def test_two_outputs_share_the_upstream_stages(cli, project):
         "  - kind: layered-depth-diagram\n    name: thick\n    layer_mm: 2\n",
     )
     # Layers (and what reads them) run twice: the thicker sheet sets a wider smallest feature.
-    twice = ["t:layers@thick", "t:nest@thick", *(f"{w}@thick" for w in WRITERS)]
+    twice = ["t:layers@thick", "t:nest@thick", "t:label-tags@thick", *(f"{w}@thick" for w in WRITERS)]
     assert statuses(cli, project) == dict.fromkeys([*TASKS, *twice], "run")
     thin, thick = project.manifest("thin"), project.manifest("thick")
     assert (thin["layer_mm"], thin["total_height_mm"]) == (1.0, 3.0)

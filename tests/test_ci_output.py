@@ -8,7 +8,18 @@ import json
 from pathlib import Path
 
 import pytest
-from conftest import NOTES, SPEC, TASKS, UP_TO_DATE, WARNINGS, Project, make_project, tiny_edges
+from conftest import (
+    DRC_NOTES,
+    NOTES,
+    SPEC,
+    TASKS,
+    UNLABELLED,
+    UP_TO_DATE,
+    WARNINGS,
+    Project,
+    make_project,
+    tiny_edges,
+)
 
 from tactilemake import cli as cli_module
 from tactilemake.core.errors import StageError
@@ -132,7 +143,7 @@ def test_a_failing_task(cli, project, monkeypatch):
     result, report = build_json(cli, project)
     assert result.code == 1
     by_name = {t["name"]: t for t in report["tasks"]}
-    assert [t["status"] for t in report["tasks"]] == ["run"] * 4 + ["failed"] * 7
+    assert [t["status"] for t in report["tasks"]] == ["run"] * 4 + ["failed"] * 10
     nest = by_name["t:nest"]
     assert (nest["message"], nest["problems"]) == (
         "t:nest: no sheet is large enough for piece 1.1; use a larger sheet_width_mm",
@@ -142,7 +153,7 @@ def test_a_failing_task(cli, project, monkeypatch):
     assert sorted(by_name["t:layers"]) == ["name", "seconds", "status"]  # only failures carry a message
     assert report["notes"] == [{"task": "t:layers", "file": "specs/t.yaml", "message": NOTE}]
     assert report["warnings"] == [LAYERS_WARNING]
-    assert report["summary"] == "built 4, up to date 0, failed 7"
+    assert report["summary"] == "built 4, up to date 0, failed 10"
 
 
 def test_a_usage_error(cli):
@@ -213,7 +224,7 @@ def test_warnings_are_repeated_on_up_to_date_builds(cli, tmp_path):
     first = cli("-C", root, "build")
     assert first.code == 0
     said = [line for line in first.out.splitlines() if not line.startswith("built")]
-    assert said == [*f"warning: specs/t.yaml: {UNNAMED}".splitlines(), *NOTES, *WARNINGS]
+    assert said == [*f"warning: specs/t.yaml: {UNNAMED}".splitlines(), *NOTES, *WARNINGS, *DRC_NOTES]
     warnings = [{"task": "t:areas", "file": "specs/t.yaml", "message": UNNAMED}, LAYERS_WARNING]
     # The no-op build (answered from out/.tactilemake-noop.json) says the warning again ...
     result, report = build_json(cli, project)
@@ -229,7 +240,9 @@ def test_warnings_are_repeated_on_up_to_date_builds(cli, tmp_path):
     # A build that reruns a later task only still says what the areas task said.
     project.edit('"box >2 bg"', '"box >3 bg"')
     result, report = build_json(cli, project)
-    assert [t["name"] for t in report["tasks"] if t["status"] == "run"] == TASKS[1:]
+    assert [t["name"] for t in report["tasks"] if t["status"] == "run"] == [
+        t for t in TASKS[1:] if t not in UNLABELLED
+    ]
     assert report["warnings"][0] == warnings[0]
     assert [w["task"] for w in report["warnings"]] == ["t:areas", "t:layers"]  # 3 layers now
 

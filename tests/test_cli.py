@@ -11,7 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from conftest import SPEC, TASKS, make_project, tiny_edges, write_edges
+from conftest import SPEC, TASKS, UNLABELLED, make_project, tiny_edges, write_edges
 
 from tactilemake import cli as cli_module
 from tactilemake.recipes import load_recipes
@@ -481,6 +481,7 @@ def test_build_of_a_task_builds_it_and_what_it_needs_only(cli, built):
     assert cli("-C", root, "build", "--json").statuses() == {
         **dict.fromkeys(TASKS[:5], "up-to-date"),
         **dict.fromkeys(TASKS[5:], "run"),
+        **dict.fromkeys(UNLABELLED, "up-to-date"),
     }
     assert built.manifest()["heights"] == {"bg": 0, "right": 1, "box": 3}
 

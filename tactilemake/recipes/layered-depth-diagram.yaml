@@ -66,6 +66,18 @@ stages:
     params:
       page_width_mm: 297       # A4 landscape
       page_height_mm: 210
+  - stage: labels
+    params:
+      show: both               # braille on the tags, print text in tags.pdf
+  - stage: label-tags
+    params:
+      clearance_mm: 3.0        # a tag >= 3 mm from its piece's edges, the pieces above, other tags
+      pad_mm: 2.0              # plate edge to the braille block
+      corner_mm: 1.5           # rounded plate corners
+      plate_mm: 1.5            # printed plate thickness under the dots
+      max_cells: 16            # longest braille line on a tag
+  - stage: tag-files
+    format: svg+stl
   - stage: drc-laser
     format: json
     params:

@@ -30,6 +30,8 @@ MODULES = (
     "tactilemake.tasks.sheets",
     "tactilemake.tasks.layer_svgs",
     "tactilemake.tasks.guide",
+    "tactilemake.tasks.label_tags",
+    "tactilemake.tasks.tag_files",
     "tactilemake.tasks.drc_laser",
     "tactilemake.tasks.preview",
     "tactilemake.tasks.mesh",

@@ -9,10 +9,10 @@ found, ``drc.png`` marks each place on the picture.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from typing import Annotated, Any
 
 from tactilemake.core.artifacts import LayerSet, Nesting
+from tactilemake.core.tags import TagSet
 from tactilemake.speclang.model import NonNegativeMM, PositiveCount, PositiveMM, StageParams, at_most
 from tactilemake.tasks.base import TaskContext, identity_values
 from tactilemake.tasks.drc_common import TARGETS as DRC_TARGETS
@@ -20,7 +20,7 @@ from tactilemake.tasks.drc_common import Level
 
 NAME = "drc-laser"
 DOC = "design-rule check of the laser-cut layers: features, pieces, engraving, kerf gap, tag dots"
-READS = (LayerSet, Nesting)
+READS = (LayerSet, Nesting, TagSet)
 TARGETS = DRC_TARGETS
 FORMATS = ("json",)
 
@@ -59,26 +59,32 @@ class Params(StageParams):
 values = identity_values
 
 
-def run(ctx: TaskContext, params: Params, layers: LayerSet, nesting: Nesting) -> None:
+def run(ctx: TaskContext, params: Params, layers: LayerSet, nesting: Nesting, tags: TagSet) -> None:
     from tactilemake.tasks.drc_common import finish
 
-    result = measure(params, layers, nesting, ())
+    result = measure(params, layers, nesting, tags)
     grey, mm_per_px = picture(layers, params.overlay_px)
     finish(ctx, result, grey, mm_per_px)
 
 
-def measure(params: Params, layers: LayerSet, nesting: Nesting, tags: Sequence[Any]) -> Any:
+def measure(params: Params, layers: LayerSet, nesting: Nesting, tags: TagSet) -> Any:
     """The :class:`~tactilemake.core.drc.Result` of every rule the recipe leaves on."""
     import numpy as np
 
     from tactilemake.core.drc import Result, Rule, Violation
     from tactilemake.core.strokefont import label_strokes
     from tactilemake.stages import laser_rules as lr
+    from tactilemake.stages import laser_tags
 
     pieces = layers.pieces
     found: list[Violation] = []
     rules: list[Rule] = []
-    measured: dict[str, float] = {"pieces": float(len(pieces)), "tags": float(len(tags))}
+    measured: dict[str, float] = {
+        "pieces": float(len(pieces)),
+        "tags": float(len(tags.tags)),
+        "tags_inline": float(len(tags.inline)),
+        "tags_keyed": float(len(tags.keyed)),
+    }
 
     def on(level: str) -> bool:
         return level != "off"
@@ -102,9 +108,9 @@ def measure(params: Params, layers: LayerSet, nesting: Nesting, tags: Sequence[A
         sev = params.engraving_inside
         strokes = {p.id: [np.asarray(s) for s in label_strokes(p.label)] for p in pieces if p.label}
         outlines: dict[str, list[Any]] = {}
-        for tag in tags:
+        for tag in tags.tags:
             if tag.piece:
-                outlines.setdefault(tag.piece, []).append(tag.outline)
+                outlines.setdefault(tag.piece, []).append(laser_tags.outline(tag, tags.corner_mm))
         more, least = lr.engraving_inside(
             pieces,
             strokes,
@@ -124,7 +130,7 @@ def measure(params: Params, layers: LayerSet, nesting: Nesting, tags: Sequence[A
     if on(params.tag_dots):
         sev = params.tag_dots
         more, figures = lr.tag_dots(
-            [t.dots_for_rules() for t in tags],
+            [_dots(t, tags) for t in tags.tags],
             base=(params.dot_base_min_mm, params.dot_base_max_mm),
             dot_pitch=(params.dot_pitch_min_mm, params.dot_pitch_max_mm),
             cell_pitch=(params.cell_pitch_min_mm, params.cell_pitch_max_mm),
@@ -136,6 +142,14 @@ def measure(params: Params, layers: LayerSet, nesting: Nesting, tags: Sequence[A
         measured.update(figures)
         rules.append(Rule("tag-dots", params.dot_pitch_min_mm, "mm", sev))  # type: ignore[arg-type]
     return Result("laser", tuple(rules), tuple(found), measured)
+
+
+def _dots(tag: Any, tags: TagSet) -> Any:
+    from tactilemake.stages.laser_rules import TagCell, TagDots
+    from tactilemake.stages.laser_tags import cells_of, outline, tag_cells
+
+    cells = tuple(TagCell(*c) for c in tag_cells(tag, cells_of(tags), tags.pad_mm))
+    return TagDots(tag.key or tag.name, outline(tag, tags.corner_mm), cells, tags.dot_base_mm)
 
 
 def picture(layers: LayerSet, longest_px: int) -> tuple[Any, float]:

@@ -41,6 +41,10 @@ def test_one_output_is_one_task_per_recipe_stage_upstream_first(project):
         "t:nest": ("t:layers",),
         "t:sheets": ("t:layers", "t:nest"),
         "t:manifest": ("t:layers", "t:heights", "t:nest"),
+        "t:labels": (),
+        "t:label-tags": ("t:layers", "t:areas", "t:labels"),
+        "t:tag-files": ("t:label-tags",),
+        "t:drc-laser": ("t:layers", "t:nest", "t:label-tags"),
     }
 
 
@@ -62,6 +66,10 @@ def test_targets_live_under_out(project):
         "t:guide": ["out/t/layered-depth-diagram/guide/", "out/t/layered-depth-diagram/guide.pdf"],
         "t:preview": ["out/t/layered-depth-diagram/preview.png"],
         "t:manifest": ["out/t/layered-depth-diagram/manifest.json"],
+        "t:labels": ["out/t/.build/labels/labels.json"],
+        "t:label-tags": ["out/t/.build/label-tags/tags.json"],
+        "t:tag-files": ["out/t/layered-depth-diagram/tags/"],
+        "t:drc-laser": ["out/t/layered-depth-diagram/drc.json", "out/t/layered-depth-diagram/drc.png"],
     }
 
 
@@ -124,11 +132,15 @@ def test_a_task_reads_the_spec_files_and_its_artifacts_each_with_the_receipt_tha
         ("  bg: [5, 5]", "  bg: {seed: [5, 5], min_layer: 1}", ["t:heights"]),
         ("  bg: [5, 5]", "  bg: [6, 5]", ["t:areas"]),
         ("pixel_mm: 0.5", "pixel_mm: 0.25", ["t:areas"]),
-        ("title: Test", "title: Other", ["t:sheets", "t:layer-svgs", "t:guide", "t:drc-laser", "t:preview", "t:manifest"]),
+        (
+            "title: Test",
+            "title: Other",
+            ["t:sheets", "t:layer-svgs", "t:guide", "t:tag-files", "t:drc-laser", "t:preview", "t:manifest"],
+        ),
         (
             "title: Test",
             "title: Test\nartist: Anon",
-            ["t:sheets", "t:layer-svgs", "t:guide", "t:drc-laser", "t:preview", "t:manifest"],
+            ["t:sheets", "t:layer-svgs", "t:guide", "t:tag-files", "t:drc-laser", "t:preview", "t:manifest"],
         ),
         (
             # The sheet thickness sets the layers stage's default smallest feature too.
@@ -202,12 +214,17 @@ def test_two_outputs_share_the_stages_they_agree_on(project):
     project.edit("  - kind: layered-depth-diagram\n", TWO_OUTPUTS)
     tasks = plan(project)
     # The thick output's layers differ (its smallest feature is wider): its own layers and nest.
-    assert [t.name for t in tasks] == [
-        *TASKS,
-        "t:layers@thick",
-        "t:nest@thick",
-        *(f"{w}@thick" for w in WRITERS),
-    ]
+    assert (
+        [t.name for t in tasks]
+        == [
+            *TASKS,
+            "t:layers@thick",
+            "t:nest@thick",
+            *(f"{w}@thick" for w in WRITERS[:3]),
+            "t:label-tags@thick",  # it reads the layers; the labels are shared
+            *(f"{w}@thick" for w in WRITERS[3:]),
+        ]
+    )
     by_name = {t.name: t for t in tasks}
     assert by_name["t:manifest@thick"].upstream == ("t:layers@thick", "t:heights", "t:nest@thick")
     assert by_name["t:manifest"].job.params.layer_mm == 1.0
@@ -223,15 +240,20 @@ def test_outputs_that_differ_upstream_get_their_own_cache(project):
         TWO_OUTPUTS.replace("layer_mm: 2", "merge_below_mm2: 5"),
     )
     tasks = plan(project)
-    assert [t.name for t in tasks] == [
-        *TASKS,
-        "t:areas@thick",
-        "t:heights@thick",
-        "t:relief@thick",
-        "t:layers@thick",
-        "t:nest@thick",
-        *(f"{w}@thick" for w in WRITERS),
-    ]
+    assert (
+        [t.name for t in tasks]
+        == [
+            *TASKS,
+            "t:areas@thick",
+            "t:heights@thick",
+            "t:relief@thick",
+            "t:layers@thick",
+            "t:nest@thick",
+            *(f"{w}@thick" for w in WRITERS[:3]),
+            "t:label-tags@thick",  # it reads the layers; the labels are shared
+            *(f"{w}@thick" for w in WRITERS[3:]),
+        ]
+    )
     by_name = {t.name: t for t in tasks}
     assert by_name["t:layers@thick"].upstream == ("t:areas@thick", "t:heights@thick", "t:relief@thick")
     root = project.root.resolve()
