@@ -68,6 +68,8 @@ DRC_NOTES = ["note: specs/t.yaml: design-rule check (laser): 0 errors, 0 warning
 #: The tasks that nothing of an unlabelled spec's pieces or areas reaches: the labels (read from
 #: the spec alone) and the tag files (the tiny project has no labels, so no tags either way).
 UNLABELLED = ("t:labels", "t:tag-files")
+#: What a real change of the spec's depth relations runs: every task after the areas but those.
+CHANGED = [t for t in TASKS[1:] if t not in UNLABELLED]
 #: All that a build of the tiny project prints when every task is up to date.
 UP_TO_DATE = "".join(f"{w}\n" for w in WARNINGS) + f"built 0, up to date {len(TASKS)}, failed 0\n"
 #: The tasks among TASKS that write an output's files (the rest fill the shared build cache).

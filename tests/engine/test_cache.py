@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from conftest import TASKS, make_project, tree_bytes
+from conftest import CHANGED, TASKS, make_project, tree_bytes
 
 from tactilemake import api
 from tactilemake.cli import main
@@ -77,7 +77,7 @@ def test_one_edit_recomputes_only_the_stages_it_affects(warm, tmp_path):
     spec.write_text(spec.read_text().replace('"box >2 bg"', '"box >3 bg"'))
     statuses = build(root)
     assert statuses["t:areas"] == "cached"  # it reads the drawing only
-    assert {n for n, s in statuses.items() if s == "run"} == set(TASKS) - {"t:areas"}
+    assert {n for n, s in statuses.items() if s == "run"} == set(CHANGED)
     # another clone with the same edit now finds all of it
     again = clone(tmp_path / "again", cache, write=False)
     (again / "specs" / "t.yaml").write_text(spec.read_text())

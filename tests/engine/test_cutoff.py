@@ -13,7 +13,7 @@ import shutil
 from pathlib import Path
 
 import pytest
-from conftest import SPEC, TASKS, Project, make_project, restore_build, tree_bytes
+from conftest import CHANGED, SPEC, TASKS, Project, make_project, restore_build, tree_bytes
 
 from tactilemake.cli import main
 
@@ -72,7 +72,7 @@ def statuses(cli, project: Project, *extra: str) -> dict[str, str]:
         ("seed-moved", 1, ["t:areas"]),
         ("seed-moved", 2, ["t:areas"]),
         ("png-resaved", 1, ["t:areas"]),
-        ("real-change", 1, TASKS[1:]),
+        ("real-change", 1, CHANGED),
     ],
 )
 def test_only_the_tasks_whose_output_can_change_run(cli, built, tmp_path, case, jobs, ran):
@@ -90,7 +90,7 @@ def test_a_cut_off_task_still_runs_once_what_it_reads_changes(cli, built):
     assert statuses(cli, built)["t:relief"] == "up-to-date"
     built.edit(*REAL)
     got = statuses(cli, built)
-    assert [name for name in TASKS if got[name] == "run"] == TASKS[1:]
+    assert [name for name in TASKS if got[name] == "run"] == CHANGED
 
 
 def test_a_build_whose_doit_state_was_lost_reruns_what_read_other_bytes(cli, tiny_build, tmp_path):
@@ -107,7 +107,7 @@ def test_a_build_whose_doit_state_was_lost_reruns_what_read_other_bytes(cli, tin
     project.write(SPEC)
     (project.root / "out" / ".tactilemake-noop.json").unlink()
     got = statuses(cli, project)
-    assert [name for name in TASKS if got[name] == "run"] == TASKS[1:]
+    assert [name for name in TASKS if got[name] == "run"] == CHANGED
     _, pristine = tiny_build
     assert tree_bytes(project.root / "out" / "t") == tree_bytes(pristine / "out" / "t")
 

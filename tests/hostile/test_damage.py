@@ -7,7 +7,7 @@ import io
 import os
 
 import pytest
-from conftest import TASKS, make_project, tree_bytes
+from conftest import CHANGED, make_project, tree_bytes
 
 LDD = "layered-depth-diagram"
 
@@ -67,7 +67,7 @@ def test_damage_is_rebuilt_to_the_clean_bytes(cli, clean, built, damage, reruns)
 
 def test_a_same_size_spec_edit_with_its_old_time_is_seen(cli, built):
     same_edit(built.spec, b'"box >2 bg"', b'"box >1 bg"')
-    assert rebuilt(cli, built) == TASKS[1:]
+    assert rebuilt(cli, built) == CHANGED
 
 
 @pytest.mark.parametrize("name", [".tactilemake-noop.json", ".tactilemake-state.json"])
