@@ -55,7 +55,7 @@ def rebuilt(cli, project) -> list[str]:
         ("stages/nesting.py", ["t:nest"]),
         ("io/guide_layout.py", ["t:guide"]),
         ("stages/areas.py", ["t:areas"]),
-        ("core/artifacts.py", TASKS),
+        ("core/artifacts.py", [t for t in TASKS if t != "t:labels"]),  # labels reads the spec only
     ],
 )
 def test_editing_code_reruns_exactly_the_tasks_that_run_it(cli, tiny_build, edited, file, reruns):
