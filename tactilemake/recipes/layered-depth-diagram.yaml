@@ -10,6 +10,7 @@ aliases:
   cut_stroke_mm: [sheets.cut_stroke_mm, layer-svgs.cut_stroke_mm]
   engrave_stroke_mm: [sheets.engrave_stroke_mm, layer-svgs.engrave_stroke_mm]
   layer_mm: [layers.layer_mm, manifest.layer_mm]
+  spacing_mm: [nest.spacing_mm, drc-laser.spacing_mm]
 stages:
   - stage: areas
     source: edges
@@ -65,6 +66,27 @@ stages:
     params:
       page_width_mm: 297       # A4 landscape
       page_height_mm: 210
+  - stage: labels
+    params:
+      show: both               # braille on the tags, print text in tags.pdf
+  - stage: label-tags
+    params:
+      clearance_mm: 3.0        # a tag >= 3 mm from its piece's edges, the pieces above, other tags
+      pad_mm: 2.0              # plate edge to the braille block
+      corner_mm: 1.5           # rounded plate corners
+      plate_mm: 1.5            # printed plate thickness under the dots
+      max_cells: 16            # longest braille line on a tag
+  - stage: tag-files
+    format: svg+stl
+  - stage: drc-laser
+    format: json
+    params:
+      min_feature_mm: 1.5      # no part of a piece narrower (the layers stage trims at this too)
+      min_piece_mm2: 4.0       # smallest piece worth cutting and gluing (a warning) ...
+      min_piece_width_mm: 1.5  # ... and its width across
+      engrave_margin_mm: 0.3   # engraved numbers and tags stay this far inside their piece
+      engrave_stroke_mm: 0.2
+      spacing_mm: 2.0          # the nest's spacing: cuts at least kerf + this apart
   - stage: preview
     format: png
     params:
