@@ -48,6 +48,9 @@ MODULES = (
     "tactilemake.tasks.line_drawing",
     "tactilemake.tasks.drawing_paper",
     "tactilemake.tasks.bana_views",
+    "tactilemake.tasks.braille_relief",
+    "tactilemake.tasks.braille_relief_parts",
+    "tactilemake.tasks.key_plate",
 )
 ENTRY_POINTS = "tactilemake.stages"
 
