@@ -17,36 +17,37 @@ width_mm: 300
 pixel_mm: 0.2
 areas:
   # name: [x, y]   seed point in SVG user units (x right, y down), strictly inside the region, >= 8 units from any line
+  # name: {seed: [x, y], label: "..."}   the same, with the label a tactile graphic gives it (braille, print)
   # sky, clouds and the distant landscape
-  sky: [999, 375]
+  sky: {seed: [999, 375], label: "Sky"}
   cloud_left: [522, 136]
   cloud_right: [1075, 173]
-  town: [1095, 657]
-  hills_far_left: [108, 700]
+  town: {seed: [1095, 657], label: "Town"}
+  hills_far_left: {seed: [108, 700], label: "Distant hills"}
   hills_far_right: [1399, 700]
   tree_left_trunk: [233, 821]
-  tree_left_crown: [232, 372]
+  tree_left_crown: {seed: [232, 372], label: "Tree"}
   tree_right_trunk: [1284, 826]
-  tree_right_crown: [1286, 421]
-  lake: [372, 858]
+  tree_right_crown: {seed: [1286, 421], label: "Tree"}
+  lake: {seed: [372, 858], label: "Lake"}
   # near hills, meadow, stream and foreground
   hills_near_left: [441, 943]
   hills_near_right: [1158, 941]
-  meadow: [1266, 1158]
-  stream: {seed: [810, 1819], bend: {planar: true}}
+  meadow: {seed: [1266, 1158], label: "Meadow"}
+  stream: {seed: [810, 1819], bend: {planar: true}, label: "Stream"}
   bank: [965, 1918]
   flower_1: [110, 1420]
   flower_2: [1390, 1300]
   flower_3: [1080, 1926]
-  rock: [1373, 1658]
+  rock: {seed: [1373, 1658], label: "Rock"}
   # the Madonna (mary_lap = upper part of the blue cloak, over her knees; mary_cloak = the part falling to the ground)
   mary_veil: [826, 549]
   mary_hair: [650, 412]
-  mary_face: [723, 464]
+  mary_face: {seed: [723, 464], label: "Mary's face"}
   mary_neck: [736, 573]
-  mary_dress: [747, 812]
-  mary_lap: [664, 1066]
-  mary_cloak: [1069, 1545]
+  mary_dress: {seed: [747, 812], label: "Mary"}
+  mary_lap: {seed: [664, 1066], label: "Mary's lap"}
+  mary_cloak: {seed: [1069, 1545], label: "Mary's blue cloak"}
   mary_foot: [778, 1703]
   mary_arm_left: [601, 695]
   mary_hand_left: [425, 1136]
@@ -58,14 +59,14 @@ areas:
   # the young St John, kneeling at left with his reed cross
   john_head: [394, 1213]
   john_hair: [359, 1164]
-  john_body: [393, 1561]
+  john_body: {seed: [393, 1561], label: "St John"}
   john_arm: [296, 1334]
   john_leg: [597, 1514]
-  john_cross: [241, 1131]
+  john_cross: {seed: [241, 1131], label: "Reed cross"}
   # the infant Christ, standing on the cloak
   christ_head: [849, 1123]
   christ_hair: [883, 1073]
-  christ_body: [887, 1346]
+  christ_body: {seed: [887, 1346], label: "Christ child"}
   christ_arm: [825, 1233]
   christ_leg_left: [847, 1567]
   christ_leg_right: [908, 1508]

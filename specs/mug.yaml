@@ -5,9 +5,11 @@ title: Mug (CAD study)
 source:
   cad:
     body:
+      label: "Mug"
       revolve:
         profile_mm: [[0, 0], [40, 0], [40, 95], [36, 95], [36, 6], [0, 6]]   # (r, z)
     handle:
+      label: "Handle"
       torus: {major_radius_mm: 28, minor_radius_mm: 6}
       rotate_deg: [90, 0, 0]
       at_mm: [46, 0, 50]

@@ -15,15 +15,15 @@ source:
 width_mm: 240
 areas:
   # name: [x, y]   seed point in the edge drawing's pixels
-  wall: [697, 233]
-  table: [131, 621]
-  table_edge: [62, 837]
-  bottle: [323, 437]
-  jar: [473, 471]
-  bowl: [577, 615]
-  box_front: [840, 562]
-  box_top: [770, 423]
-  box_side: [984, 535]
+  wall: {seed: [697, 233], label: "Wall"}
+  table: {seed: [131, 621], label: "Table"}
+  table_edge: {seed: [62, 837], label: "Table edge"}
+  bottle: {seed: [323, 437], label: "Bottle"}
+  jar: {seed: [473, 471], label: "Jar"}
+  bowl: {seed: [577, 615], label: "Bowl"}
+  box_front: {seed: [840, 562], label: "Box"}
+  box_top: {seed: [770, 423], label: "Box top"}
+  box_side: {seed: [984, 535], label: "Box side"}
 # Textures the museum chose; the other areas get one automatically, never one a neighbour has.
 textures:
   wall: dots

@@ -53,7 +53,8 @@ def test_a_build_makes_every_file_of_the_three_kinds(tactile, cli):
     assert result.code == 0, result.out + result.err
     out = tactile.root / "out" / "t"
     assert sorted(p.name for p in (out / "tactile-outline").iterdir()) == [
-        "mesh.json", "outline.pdf", "outline.svg", "relief.3mf", "relief.stl", "shaded.png",
+        "key-plate.3mf", "key-plate.stl", "mesh.json", "outline.pdf", "outline.svg", "relief.3mf",
+        "relief.stl", "shaded.png",
     ]  # fmt: skip
     assert {"pattern.svg", "key.svg", "pattern.pdf"} <= {
         p.name for p in (out / "texturised-pattern").iterdir()

@@ -12,7 +12,18 @@ TEXTURED = SPEC.replace(
     "outputs:\n  - kind: layered-depth-diagram\n",
     "painting: painting.png\noutputs:\n  - kind: textured-relief\n",
 )
-TASKS = ["t:areas", "t:heights", "t:relief", "t:heightfield", "t:texture", "t:mesh", "t:shade"]
+TASKS = [
+    "t:areas",
+    "t:heights",
+    "t:relief",
+    "t:heightfield",
+    "t:texture",
+    "t:labels",
+    "t:braille-relief",
+    "t:mesh",
+    "t:key-plate",
+    "t:shade",
+]
 
 
 def write_painting(path, shape=(40, 60), seed=3):
@@ -34,7 +45,14 @@ def test_build_writes_a_watertight_relief(cli, textured):
     assert result.code == 0, result.err
     assert list(result.statuses()) == TASKS
     out = textured.root / "out" / "t" / "textured-relief"
-    assert sorted(p.name for p in out.iterdir()) == ["mesh.json", "relief.3mf", "relief.stl", "shaded.png"]
+    assert sorted(p.name for p in out.iterdir()) == [
+        "key-plate.3mf",
+        "key-plate.stl",
+        "mesh.json",
+        "relief.3mf",
+        "relief.stl",
+        "shaded.png",
+    ]
     mesh = json.loads((out / "mesh.json").read_text())
     assert mesh["manifold"] is True
     # 60 x 40 samples at 0.5 mm; the top reaches base 5 + relief 10 (+ texture, at most 0.3 * 5.25).
@@ -49,7 +67,7 @@ def test_a_changed_texture_gain_reruns_only_the_texture_and_what_reads_it(cli, t
     result = cli("-C", str(textured.root), "build", "--json")
     assert result.code == 0, result.err
     ran = [name for name, status in result.statuses().items() if status != "up-to-date"]
-    assert ran == ["t:texture", "t:mesh", "t:shade"]
+    assert ran == ["t:texture", "t:braille-relief", "t:mesh", "t:key-plate", "t:shade"]
 
 
 def test_a_changed_relief_depth_reruns_from_the_heightfield(cli, textured):
@@ -57,7 +75,7 @@ def test_a_changed_relief_depth_reruns_from_the_heightfield(cli, textured):
     textured.edit("  - kind: textured-relief\n", "  - kind: textured-relief\n    relief_mm: 8\n")
     result = cli("-C", str(textured.root), "build", "--json")
     ran = [name for name, status in result.statuses().items() if status != "up-to-date"]
-    assert ran == ["t:heightfield", "t:texture", "t:mesh", "t:shade"]
+    assert ran == ["t:heightfield", "t:texture", "t:braille-relief", "t:mesh", "t:key-plate", "t:shade"]
 
 
 def test_a_fractional_step_builds_a_textured_relief(cli, textured):

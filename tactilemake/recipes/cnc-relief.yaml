@@ -23,6 +23,12 @@ stages:
       gains: [0.25, 0.5, 1.0, 1.0, 1.0, 0.75, 0.5, 0.25]   # finest band first
       clip: 0.1                # luminance contrast at which each band is soft-clipped
       range_layers: 0.5        # range sigma of the height-guided blur, layers
+  - stage: labels
+    params:
+      show: both               # braille for the finger, print for a sighted helper, or both
+  - stage: braille-relief
+    params:
+      dots: false              # a 3 mm ball cannot mill 1.44 mm dots: every label on the key plate
   - stage: cam
     params:
       tools:                   # for Corian, at 18000 rpm
@@ -40,6 +46,11 @@ stages:
         - {tool: ball3, direction: x}
       clearance_mm: 5.0        # rapids this far above the stock top
       rapid_mm_min: 5000.0     # the machine's rapid rate (for the time estimate)
+  - stage: key-plate
+    format: stl+3mf
+    params:
+      plate_mm: 2.0            # the key plate (printed separately): thickness under the dots
+      margin_mm: 6.0
   - stage: gcode
     format: linuxcnc           # or grbl
     params:

@@ -38,10 +38,25 @@ stages:
       dominance: 2.0           # one direction's change this many times the other's
       border_mm: 1.0           # pixels this close to a border stay out of the fit
       blur_mm: 0.5             # smoothing of brush marks before the fit
+  - stage: labels
+    params:
+      show: both               # braille for the finger, print for a sighted helper, or both
+  - stage: braille-relief
+    params:
+      clearance_mm: 3.0        # a label's braille keeps this far from lines, steps, textures (BANA)
+      max_cells: 20            # cells per braille line before a label wraps
+      bump_mm: 0.3             # ground whose heights span more than this within window_mm is not flat
+      window_mm: 1.5
+      lead_mm: 0.8             # a key's raised lead line to its area, width (>= 0.5)
   - stage: mesh
     format: stl+3mf
     params:
       max_error_mm: 0.05       # no sample of the height map farther than this from the solid
+  - stage: key-plate
+    format: stl+3mf
+    params:
+      plate_mm: 2.0            # the key plate (printed separately): thickness under the dots
+      margin_mm: 6.0
   - stage: shade
     format: png
     params:

@@ -24,10 +24,25 @@ stages:
       gains: [0.25, 0.5, 1.0, 1.0, 1.0, 0.75, 0.5, 0.25]   # finest band first
       clip: 0.1                # luminance contrast at which each band is soft-clipped
       range_layers: 0.5        # range sigma of the height-guided blur, layers
+  - stage: labels
+    params:
+      show: both               # braille for the finger, print for a sighted helper, or both
+  - stage: braille-relief
+    params:
+      clearance_mm: 3.0        # a label's braille keeps this far from lines, steps, textures (BANA)
+      max_cells: 20            # cells per braille line before a label wraps
+      bump_mm: 0.3             # ground whose heights span more than this within window_mm is not flat
+      window_mm: 1.5
+      lead_mm: 0.8             # a key's raised lead line to its area, width (>= 0.5)
   - stage: mesh
     format: stl+3mf
     params:
       max_error_mm: 0.05       # largest vertical distance of a sample from the mesh
+  - stage: key-plate
+    format: stl+3mf
+    params:
+      plate_mm: 2.0            # the key plate (printed separately): thickness under the dots
+      margin_mm: 6.0
   - stage: shade
     format: png
     params:

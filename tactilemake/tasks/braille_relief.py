@@ -105,7 +105,7 @@ def label_relief(
     blocks: list[Block] = []
     for t in wanted:
         p = by_name.get(t.name)
-        if p is None:
+        if p is None or not p.drawn:  # no free place at all: the label is on the key plate only
             record.append(ReliefLabel(t.name, t.text, tuple(wrap(t.braille, params.max_cells)), "plate"))
             continue
         label = ReliefLabel(

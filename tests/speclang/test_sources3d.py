@@ -27,7 +27,8 @@ outputs:
 CAD_ERRORS = [
     ("unknown-key", "      at_mm: [0, 0, 435]", "      at_m: [0, 0, 435]",
      "specs/s.yaml:6: source.cad.seat.at_m: unknown key 'at_m'; did you mean 'at_mm'? (allowed: at_mm, box, "
-     "cone, cylinder, extrude, fillet_mm, loft, revolve, rotate_deg, sphere, subtract, tool, torus, union)"),
+     "cone, cylinder, extrude, fillet_mm, label, loft, revolve, rotate_deg, sphere, subtract, tool, torus, "
+     "union)"),
     ("unknown-part", "union: [foot]", "union: [fot]",
      "specs/s.yaml:10: source.cad.leg.union[0]: unknown part 'fot' (parts: seat, leg, foot)"),
     ("two-shapes", "      at_mm: [0, 0, 435]", "      sphere: {radius_mm: 3}",
