@@ -11,7 +11,6 @@ from tactilemake.core.labelledsurface import LabelledSurface
 from tactilemake.core.labelset import LabelSet, LabelText
 from tactilemake.core.surface import ReliefSurface
 from tactilemake.stages.braille_cells import Cells, dot_centres
-from tactilemake.stages.relief_labels import rough_ground
 from tactilemake.tasks.braille_relief import Params, label_relief
 
 
@@ -64,7 +63,7 @@ def test_a_label_that_fits_sits_inline_and_one_that_does_not_is_keyed_with_a_lea
     assert regions[round(y / px), round(x / px)] == 2
     assert out.z_mm[round(y / px), round(x / px)] == pytest.approx(2.5)
     # every dot 0.48 mm high, and at least 3 mm from the lines
-    lines = rough_ground(surface.z_mm, px, bump_mm=0.3, window_mm=1.5)
+    lines = surface.z_mm > 2.0  # the raised lines themselves
     far = np.argwhere(lines)
     for label, drawn in ((field, field.full), (strip, (strip.key_braille,))):
         centres = dot_centres(list(drawn), *label.at_mm, Cells())

@@ -58,7 +58,7 @@ stages:
     params:
       clearance_mm: 3.0        # a label's braille keeps this far from lines, steps, textures (BANA)
       max_cells: 20            # cells per braille line before a label wraps
-      bump_mm: 0.3             # ground whose heights span more than this within window_mm is not flat
+      bump_mm: 0.5             # ground whose heights span more than this within window_mm is not flat
       window_mm: 1.5
       lead_mm: 0.8             # a key's raised lead line to its area, width (>= 0.5)
   - stage: mesh

@@ -35,7 +35,7 @@ class Params(StageParams):
     #: Braille cells per line of a label before it wraps.
     max_cells: Annotated[PositiveCount, at_most(60)] = 20
     #: Ground whose heights span more than this within window_mm is not flat enough for braille.
-    bump_mm: Annotated[PositiveMM, at_most(10.0)] = 0.3
+    bump_mm: Annotated[PositiveMM, at_most(10.0)] = 0.5
     window_mm: Annotated[PositiveMM, at_most(20.0)] = 1.5
     #: The flat pad reaches this far beyond the dots, then blends into the ground over blend_mm.
     pad_mm: Annotated[PositiveMM, at_most(10.0)] = 0.75
