@@ -127,3 +127,15 @@ def test_labels_of_other_names_are_left_out_and_the_record_round_trips(tmp_path)
     back = LabelledSurface.load(tmp_path)
     assert back.labels == out.labels and back.show == "both"
     assert np.array_equal(ReliefSurface.load(tmp_path).z_mm, out.z_mm)  # mesh reads it as a surface
+
+
+def test_a_part_the_view_does_not_see_goes_on_the_key_plate():
+    surface, regions, names = outline_plate()
+    ctx = Ctx()
+    names = {**names, 3: "bulb"}  # no sample of the grid shows part 3
+    out = label_relief(ctx, Params(), surface, labels(field="Meadow", bulb="Bulb"), regions, names)
+    assert [(label.name, label.where) for label in out.labels] == [("bulb", "plate"), ("field", "inline")]
+    assert ctx.remarks == [
+        ("note", "not seen on the relief (hidden in this view), so on the key plate only: bulb"),
+        ("note", "labels: 1 inline, 0 keyed on the relief, 1 on the key plate only"),
+    ]

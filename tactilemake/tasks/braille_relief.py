@@ -63,8 +63,13 @@ def label_relief(
     if regions.shape != surface.shape:
         raise ValueError(f"the area grid {regions.shape} is not the surface's {surface.shape}")
     cells = Cells()
+    # An area or part with no sample on the grid (a part the view does not see) has nowhere to go
+    # on the relief: its label goes on the key plate.
+    present = np.flatnonzero(np.bincount(np.asarray(regions, dtype=np.int64).ravel().clip(0)))
+    seen = {k: name for k, name in names.items() if k in set(present.tolist())}
     known = set(names.values())
     wanted = [t for t in labels.labels if t.name in known]
+    unseen = [t for t in wanted if t.name not in set(seen.values())]
 
     def plate_only(reason: str) -> LabelledSurface:
         if wanted:
@@ -89,11 +94,16 @@ def label_relief(
             f"(give pixel_mm 0.2 or finer to put them on the relief)"
         )
         return plate_only("the relief's grid is too coarse for domed dots")
+    if unseen:
+        ctx.note(
+            f"not seen on the relief (hidden in this view), so on the key plate only: "
+            f"{', '.join(t.name for t in unseen)}"
+        )
     blocked = rough_ground(surface.z_mm, surface.pixel_mm, bump_mm=params.bump_mm, window_mm=params.window_mm)
     placed = place_labels(
         regions,
-        dict(names),
-        wanted,
+        seen,
+        [t for t in wanted if t not in unseen],
         surface.pixel_mm,
         blocked,
         cells=cells,
@@ -135,8 +145,7 @@ def label_relief(
     out = LabelledSurface(z, surface.pixel_mm, surface.base_mm, tuple(record), labels.show)
     inline, keyed, plate = out.count("inline"), out.count("key"), out.count("plate")
     ctx.note(
-        f"labels: {inline} inline, {keyed} keyed on the relief, {plate} on the key plate only "
-        f"(no room on flat ground with {params.clearance_mm:g} mm clearance)"
+        f"labels: {inline} inline, {keyed} keyed on the relief, {plate} on the key plate only"
         if plate
         else f"labels: {inline} inline, {keyed} keyed"
     )
