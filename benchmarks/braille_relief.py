@@ -61,7 +61,7 @@ def main() -> None:
     blocked = rough_ground(surface.z_mm, surface.pixel_mm, bump_mm=p.bump_mm, window_mm=p.window_mm)
     t1 = cpu()
     placed = place_labels(
-        areas.labels, names, labels.labels, surface.pixel_mm, blocked, clearance_mm=p.clearance_mm
+        areas.labels, names, labels.labels, surface.pixel_mm, blocked, clearance_mm=p.label_clearance_mm
     )
     t2 = cpu()
     blocks = [Block(q.braille, q.at_mm, q.size_mm, q.lead_mm) for q in placed if q.drawn]

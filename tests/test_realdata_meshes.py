@@ -144,7 +144,14 @@ def test_bas_relief_of_a_real_multi_part_model(built):
     out = built / "out" / "sheen" / "bas-relief"
     report = json.loads((out / "mesh.json").read_text())
     assert report["manifold"] is True
-    assert {p.name for p in out.iterdir()} == {"relief.stl", "relief.3mf", "mesh.json", "shaded.png"}
+    assert {p.name for p in out.iterdir()} == {
+        "relief.stl",
+        "relief.3mf",
+        "mesh.json",
+        "shaded.png",
+        "key-plate.stl",
+        "key-plate.3mf",
+    }
 
 
 @pytest.mark.slow

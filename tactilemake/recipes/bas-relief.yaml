@@ -33,7 +33,7 @@ stages:
       show: both               # braille for the finger, print for a sighted helper, or both
   - stage: braille-relief-parts
     params:
-      clearance_mm: 3.0        # a label's braille keeps this far from lines, steps, textures (BANA)
+      label_clearance_mm: 3.0  # a label's braille keeps this far from lines, steps, textures (BANA)
       max_cells: 20            # cells per braille line before a label wraps
       bump_mm: 0.5             # ground whose heights span more than this within window_mm is not flat
       window_mm: 1.5
@@ -46,7 +46,7 @@ stages:
     format: stl+3mf
     params:
       plate_mm: 2.0            # the key plate (printed separately): thickness under the dots
-      margin_mm: 6.0
+      plate_margin_mm: 6.0
   - stage: shade
     format: png
     params:

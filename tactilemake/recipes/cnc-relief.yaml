@@ -50,7 +50,7 @@ stages:
     format: stl+3mf
     params:
       plate_mm: 2.0            # the key plate (printed separately): thickness under the dots
-      margin_mm: 6.0
+      plate_margin_mm: 6.0
   - stage: gcode
     format: linuxcnc           # or grbl
     params:

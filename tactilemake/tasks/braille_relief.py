@@ -31,15 +31,15 @@ class Params(StageParams):
     #: False: no dots on the surface, every label on the key plate (a mill cannot cut them).
     dots: Flag = True
     #: A label's block keeps this far from lines, steps, textures and other labels (BANA: >= 3).
-    clearance_mm: Annotated[PositiveMM, at_least(3.0), at_most(50.0)] = 3.0
+    label_clearance_mm: Annotated[PositiveMM, at_least(3.0), at_most(50.0)] = 3.0
     #: Braille cells per line of a label before it wraps.
     max_cells: Annotated[PositiveCount, at_most(60)] = 20
     #: Ground whose heights span more than this within window_mm is not flat enough for braille.
     bump_mm: Annotated[PositiveMM, at_most(10.0)] = 0.5
     window_mm: Annotated[PositiveMM, at_most(20.0)] = 1.5
-    #: The flat pad reaches this far beyond the dots, then blends into the ground over blend_mm.
+    #: The flat pad reaches this far beyond the dots, then blends into the ground over pad_blend_mm.
     pad_mm: Annotated[PositiveMM, at_most(10.0)] = 0.75
-    blend_mm: Annotated[PositiveMM, at_most(10.0)] = 0.75
+    pad_blend_mm: Annotated[PositiveMM, at_most(10.0)] = 0.75
     #: A key's raised lead line to its area: width at half height (>= 0.5) and height.
     lead_mm: Annotated[PositiveMM, at_least(0.5), at_most(5.0)] = 0.8
     lead_height_mm: Annotated[PositiveMM, at_least(0.3), at_most(5.0)] = 0.5
@@ -107,7 +107,7 @@ def label_relief(
         surface.pixel_mm,
         blocked,
         cells=cells,
-        clearance_mm=params.clearance_mm,
+        clearance_mm=params.label_clearance_mm,
         max_cells=params.max_cells,
     )
     by_name = {p.name: p for p in placed}
@@ -138,7 +138,7 @@ def label_relief(
         blocks,
         cells=cells,
         pad_mm=params.pad_mm,
-        blend_mm=params.blend_mm,
+        blend_mm=params.pad_blend_mm,
         lead_width_mm=params.lead_mm,
         lead_height_mm=params.lead_height_mm,
     )

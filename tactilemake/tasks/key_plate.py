@@ -24,11 +24,11 @@ class Params(StageParams):
     #: Thickness of the plate under the dots.
     plate_mm: Annotated[PositiveMM, at_least(1.0), at_most(20.0)] = 2.0
     #: Flat border around the braille.
-    margin_mm: Annotated[PositiveMM, at_least(3.0), at_most(50.0)] = 6.0
+    plate_margin_mm: Annotated[PositiveMM, at_least(3.0), at_most(50.0)] = 6.0
     #: Grid of the plate's height field (a 1.44 mm dot is 14 samples across at 0.1).
-    pixel_mm: Annotated[PositiveMM, at_least(0.02), at_most(0.25)] = 0.1
+    plate_pixel_mm: Annotated[PositiveMM, at_least(0.02), at_most(0.25)] = 0.1
     #: No sample of the height field farther than this from the solid's top.
-    max_error_mm: Annotated[PositiveMM, at_most(0.1)] = 0.02
+    plate_error_mm: Annotated[PositiveMM, at_most(0.1)] = 0.02
 
 
 values = identity_values
@@ -49,8 +49,10 @@ def run(ctx: TaskContext, params: Params, surface: LabelledSurface) -> None:
         else:
             ctx.note("no labels: the key plate is blank")
     lines = key_lines([(label.key_braille, label.full) for label in keyed])
-    z = plate_heights(lines, pixel_mm=params.pixel_mm, plate_mm=params.plate_mm, margin_mm=params.margin_mm)
-    vertices, faces, _error = mesh_surface(z, params.pixel_mm, params.max_error_mm)
+    z = plate_heights(
+        lines, pixel_mm=params.plate_pixel_mm, plate_mm=params.plate_mm, margin_mm=params.plate_margin_mm
+    )
+    vertices, faces, _error = mesh_surface(z, params.plate_pixel_mm, params.plate_error_mm)
     try:
         check_solid(vertices, faces)
     except ValueError as exc:
@@ -63,5 +65,5 @@ def run(ctx: TaskContext, params: Params, surface: LabelledSurface) -> None:
         name = f"{ctx.values['name']} key plate"
         ctx.write_bytes("key-plate.3mf", threemf_bytes(vertices, faces, metadata, name=name))
     rows, cols = z.shape
-    size = f"{(cols - 1) * params.pixel_mm:.0f} x {(rows - 1) * params.pixel_mm:.0f} mm"
+    size = f"{(cols - 1) * params.plate_pixel_mm:.0f} x {(rows - 1) * params.plate_pixel_mm:.0f} mm"
     ctx.note(f"key plate {size}: {len(keyed)} labels in {len(lines)} braille lines")
