@@ -151,6 +151,8 @@ def test_bas_relief_of_a_real_multi_part_model(built):
         "shaded.png",
         "drc-relief.json",
         "drc-relief.png",
+        "key-plate.stl",
+        "key-plate.3mf",
     }
 
 

@@ -18,7 +18,10 @@ TASKS = [
     "t:relief",
     "t:heightfield",
     "t:texture",
+    "t:labels",
+    "t:braille-relief",
     "t:mesh",
+    "t:key-plate",
     "t:shade",
     "t:drc-relief",
 ]
@@ -44,7 +47,8 @@ def test_build_writes_a_watertight_relief(cli, textured):
     assert list(result.statuses()) == TASKS
     out = textured.root / "out" / "t" / "textured-relief"
     assert sorted(p.name for p in out.iterdir()) == [
-        "drc-relief.json", "drc-relief.png", "mesh.json", "relief.3mf", "relief.stl", "shaded.png",
+        "drc-relief.json", "drc-relief.png", "key-plate.3mf", "key-plate.stl", "mesh.json", "relief.3mf",
+        "relief.stl", "shaded.png",
     ]  # fmt: skip
     assert json.loads((out / "drc-relief.json").read_text())["passed"] is True
     mesh = json.loads((out / "mesh.json").read_text())
@@ -61,7 +65,7 @@ def test_a_changed_texture_gain_reruns_only_the_texture_and_what_reads_it(cli, t
     result = cli("-C", str(textured.root), "build", "--json")
     assert result.code == 0, result.err
     ran = [name for name, status in result.statuses().items() if status != "up-to-date"]
-    assert ran == ["t:texture", "t:mesh", "t:shade", "t:drc-relief"]
+    assert ran == ["t:texture", "t:braille-relief", "t:mesh", "t:key-plate", "t:shade", "t:drc-relief"]
 
 
 def test_a_changed_relief_depth_reruns_from_the_heightfield(cli, textured):
@@ -69,7 +73,9 @@ def test_a_changed_relief_depth_reruns_from_the_heightfield(cli, textured):
     textured.edit("  - kind: textured-relief\n", "  - kind: textured-relief\n    relief_mm: 8\n")
     result = cli("-C", str(textured.root), "build", "--json")
     ran = [name for name, status in result.statuses().items() if status != "up-to-date"]
-    assert ran == ["t:heightfield", "t:texture", "t:mesh", "t:shade", "t:drc-relief"]
+    assert ran == [
+        "t:heightfield", "t:texture", "t:braille-relief", "t:mesh", "t:key-plate", "t:shade", "t:drc-relief",
+    ]  # fmt: skip
 
 
 def test_a_fractional_step_builds_a_textured_relief(cli, textured):

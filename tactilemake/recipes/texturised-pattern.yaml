@@ -9,6 +9,7 @@ aliases:
   line_mm: [pattern-relief.line_mm, pattern-page.line_mm]
   gap_mm: [pattern-relief.gap_mm, pattern-page.gap_mm]
   frame: [pattern-relief.frame, pattern-page.frame]
+  label_clearance_mm: [pattern-page.label_clearance_mm, braille-relief.label_clearance_mm]
 stages:
   - stage: areas
     source: edges
@@ -68,10 +69,22 @@ stages:
       min_label_clearance_mm: 3.0  # braille at least 3 mm from any line
       min_feature_mm: 3.0        # a separate raised shape at least 3 mm across
       min_margin_mm: 10.0        # raised shapes and dots inside the page's margins
+  - stage: braille-relief
+    params:
+      label_clearance_mm: 3.0  # a label's braille keeps this far from lines, steps, textures (BANA)
+      max_cells: 20            # cells per braille line before a label wraps
+      bump_mm: 0.5             # ground whose heights span more than this within window_mm is not flat
+      window_mm: 1.5
+      lead_mm: 0.8             # a key's raised lead line to its area, width (>= 0.5)
   - stage: mesh
     format: stl+3mf
     params:
       max_error_mm: 0.05       # no sample of the height map farther than this from the solid
+  - stage: key-plate
+    format: stl+3mf
+    params:
+      plate_mm: 2.0            # the key plate (printed separately): thickness under the dots
+      plate_margin_mm: 6.0
   - stage: shade
     format: png
     params:

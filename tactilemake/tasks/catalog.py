@@ -57,6 +57,9 @@ MODULES = (
     "tactilemake.tasks.labels",
     "tactilemake.tasks.drc_relief",
     "tactilemake.tasks.drc_cnc",
+    "tactilemake.tasks.braille_relief",
+    "tactilemake.tasks.braille_relief_parts",
+    "tactilemake.tasks.key_plate",
 )
 ENTRY_POINTS = "tactilemake.stages"
 
