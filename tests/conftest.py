@@ -47,6 +47,7 @@ TASKS = [
     "t:guide",
     "t:preview",
     "t:manifest",
+    "t:description",
 ]
 #: What a build of the tiny project warns about. Every build says it, the tasks up to date or not.
 WARNINGS = [
@@ -62,7 +63,7 @@ NOTES = [
 #: All that a build of the tiny project prints when every task is up to date.
 UP_TO_DATE = "".join(f"{w}\n" for w in WARNINGS) + f"built 0, up to date {len(TASKS)}, failed 0\n"
 #: The tasks among TASKS that write an output's files (the rest fill the shared build cache).
-WRITERS = ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest"]
+WRITERS = ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest", "t:description"]
 
 
 def tiny_edges() -> np.ndarray:

@@ -211,7 +211,7 @@ def test_editing_the_edge_image_reruns_the_areas(cli, built):
     write_edges(built.edges, border)
     # The wall changes the area map (its cut bits), so every stage that reads it runs; the
     # pieces come out the same (a wall inside a flat area is not cut), so nothing after runs.
-    assert ran(cli, built) == ["t:areas", "t:heights", "t:relief", "t:layers"]
+    assert ran(cli, built) == ["t:areas", "t:heights", "t:relief", "t:layers", "t:description"]
 
 
 def test_rewriting_the_same_edge_image_changes_nothing(cli, built):
@@ -223,7 +223,14 @@ def test_rewriting_the_same_edge_image_changes_nothing(cli, built):
 
 def test_editing_the_title_rewrites_only_files_that_show_it(cli, built):
     built.edit("title: Test", "title: Madonna")
-    assert ran(cli, built) == ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest"]
+    assert ran(cli, built) == [
+        "t:sheets",
+        "t:layer-svgs",
+        "t:guide",
+        "t:preview",
+        "t:manifest",
+        "t:description",
+    ]
     assert built.manifest()["title"] == "Madonna"
 
 

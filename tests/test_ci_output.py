@@ -132,7 +132,7 @@ def test_a_failing_task(cli, project, monkeypatch):
     result, report = build_json(cli, project)
     assert result.code == 1
     by_name = {t["name"]: t for t in report["tasks"]}
-    assert [t["status"] for t in report["tasks"]] == ["run"] * 4 + ["failed"] * 6
+    assert [t["status"] for t in report["tasks"]] == ["run"] * 4 + ["failed"] * 7
     nest = by_name["t:nest"]
     assert (nest["message"], nest["problems"]) == (
         "t:nest: no sheet is large enough for piece 1.1; use a larger sheet_width_mm",
@@ -142,7 +142,7 @@ def test_a_failing_task(cli, project, monkeypatch):
     assert sorted(by_name["t:layers"]) == ["name", "seconds", "status"]  # only failures carry a message
     assert report["notes"] == [{"task": "t:layers", "file": "specs/t.yaml", "message": NOTE}]
     assert report["warnings"] == [LAYERS_WARNING]
-    assert report["summary"] == "built 4, up to date 0, failed 6"
+    assert report["summary"] == "built 4, up to date 0, failed 7"
 
 
 def test_a_usage_error(cli):

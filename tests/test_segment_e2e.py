@@ -28,7 +28,7 @@ areas:
 outputs:
   - kind: segmentation
 """
-TASKS = ["p:clusters", "p:segment", "p:segment-preview"]
+TASKS = ["p:clusters", "p:segment", "p:segment-preview", "p:description-areas"]
 
 
 def painting() -> np.ndarray:
@@ -105,7 +105,13 @@ def test_segmentation_build(cli, proj):
     off = ~cut[:, :-1] & ~cut[:, 1:]
     assert (labels[:, :-1][off] == labels[:, 1:][off]).all()
     out = proj.root / "out" / "p" / "segmentation"
-    assert sorted(p.name for p in out.iterdir()) == ["contours.png", "labels.png", "segments.png"]
+    # description.wav too where espeak-ng is installed (tests/test_description_e2e.py)
+    assert sorted(p.name for p in out.iterdir() if p.name != "description.wav") == [
+        "contours.png",
+        "description.md",
+        "labels.png",
+        "segments.png",
+    ]
     with Image.open(out / "labels.png") as im:
         assert im.mode == "I;16" and np.array_equal(np.asarray(im), labels)
     with Image.open(out / "contours.png") as im:
@@ -145,13 +151,13 @@ def test_corrections_rerun_only_what_follows(cli, proj):
     assert ran(cli, proj) == TASKS
     # Merging the bar into the right half: the watershed stays, the areas change.
     proj.edit("  image: painting.png\n", "  image: painting.png\n  merge:\n    - [[100, 60], [95, 20]]\n")
-    assert ran(cli, proj) == ["p:segment", "p:segment-preview"]
+    assert ran(cli, proj) == ["p:segment", "p:segment-preview", "p:description-areas"]
     areas = proj.areas()
     assert areas.names == ["left", "right", "disk"]
     assert areas.labels[20, 95] == 2
     # A contour across the left half: the top strip becomes an area of its own.
     proj.edit("  merge:\n", "  contours:\n    - [[0, 5], [59, 5]]\n  merge:\n")
-    assert ran(cli, proj) == ["p:segment", "p:segment-preview"]
+    assert ran(cli, proj) == ["p:segment", "p:segment-preview", "p:description-areas"]
     areas = proj.areas()
     assert areas.names == ["left", "right", "disk", "unnamed-4"]
     assert areas.labels[2, 10] == 4 and areas.labels[10, 10] == 1 and areas.cut[5, 0:59].all()
@@ -175,7 +181,7 @@ def test_contours_from_an_svg(cli, proj):
     areas = proj.areas()
     assert areas.cut[5, 0:60].all() and areas.labels[2, 10] != areas.labels[10, 10]
     svg.write_text(svg.read_text().replace("M 0 5.5 L 59.5 5.5", "M 0 6.5 L 59.5 6.5"))
-    assert ran(cli, proj) == ["p:segment", "p:segment-preview"]
+    assert ran(cli, proj) == ["p:segment", "p:segment-preview", "p:description-areas"]
     assert proj.areas().cut[6, 0:60].all()
 
 
@@ -235,7 +241,7 @@ def test_bad_seeds_and_corrections(cli, proj, edit, message):
     assert result.code == 1
     lines = result.out.splitlines()
     assert lines[0].startswith("built  p:clusters (") and lines[1].startswith("FAILED p:segment (")
-    assert lines[2:] == [message, "built 1, up to date 0, failed 2"]
+    assert lines[2:] == [message, "built 1, up to date 0, failed 3"]
     assert "Traceback" not in result.out + result.err
 
 

@@ -52,8 +52,8 @@ def test_a_build_makes_every_file_of_the_three_kinds(tactile, cli):
     result = cli("-C", str(tactile.root), "build")
     assert result.code == 0, result.out + result.err
     out = tactile.root / "out" / "t"
-    assert sorted(p.name for p in (out / "tactile-outline").iterdir()) == [
-        "mesh.json", "outline.pdf", "outline.svg", "relief.3mf", "relief.stl", "shaded.png",
+    assert sorted(p.name for p in (out / "tactile-outline").iterdir() if p.name != "description.wav") == [
+        "description.md", "mesh.json", "outline.pdf", "outline.svg", "relief.3mf", "relief.stl", "shaded.png",
     ]  # fmt: skip
     assert {"pattern.svg", "key.svg", "pattern.pdf"} <= {
         p.name for p in (out / "texturised-pattern").iterdir()

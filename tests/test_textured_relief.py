@@ -12,7 +12,16 @@ TEXTURED = SPEC.replace(
     "outputs:\n  - kind: layered-depth-diagram\n",
     "painting: painting.png\noutputs:\n  - kind: textured-relief\n",
 )
-TASKS = ["t:areas", "t:heights", "t:relief", "t:heightfield", "t:texture", "t:mesh", "t:shade"]
+TASKS = [
+    "t:areas",
+    "t:heights",
+    "t:relief",
+    "t:heightfield",
+    "t:texture",
+    "t:mesh",
+    "t:shade",
+    "t:description",
+]
 
 
 def write_painting(path, shape=(40, 60), seed=3):
@@ -34,7 +43,8 @@ def test_build_writes_a_watertight_relief(cli, textured):
     assert result.code == 0, result.err
     assert list(result.statuses()) == TASKS
     out = textured.root / "out" / "t" / "textured-relief"
-    assert sorted(p.name for p in out.iterdir()) == ["mesh.json", "relief.3mf", "relief.stl", "shaded.png"]
+    names = sorted(p.name for p in out.iterdir() if p.name != "description.wav")  # where espeak-ng is
+    assert names == ["description.md", "mesh.json", "relief.3mf", "relief.stl", "shaded.png"]
     mesh = json.loads((out / "mesh.json").read_text())
     assert mesh["manifold"] is True
     # 60 x 40 samples at 0.5 mm; the top reaches base 5 + relief 10 (+ texture, at most 0.3 * 5.25).

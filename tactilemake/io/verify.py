@@ -43,6 +43,10 @@ def check_file(name: str, data: bytes) -> None:
     elif suffix == "3mf":
         _check_3mf(name, data)
 
+    elif suffix == "md":
+        _check_markdown(name, data)
+    elif suffix == "wav":
+        _check_wav(name, data)
     elif suffix == "nc":
         from tactilemake.io.gcode import parse_gcode
 
@@ -50,6 +54,31 @@ def check_file(name: str, data: bytes) -> None:
             parse_gcode(data.decode("ascii"))
         except ValueError as exc:  # GcodeError, or bytes that are not ASCII
             raise ValueError(f"{name} is not a G-code program these tools read ({exc})") from None
+
+
+def _check_markdown(name: str, data: bytes) -> None:
+    """UTF-8 text that opens with a level-1 heading (``# Title``) and ends in a newline."""
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{name} is not UTF-8 text ({exc})") from None
+    if not text.startswith("# ") or not text.endswith("\n"):
+        raise ValueError(f"{name} does not open with a '# ' heading and end in a newline")
+
+
+def _check_wav(name: str, data: bytes) -> None:
+    """A RIFF WAVE file the standard library reads, holding whole frames."""
+    import wave
+
+    try:
+        with wave.open(io.BytesIO(data)) as w:
+            frames = w.getnframes()
+            got = len(w.readframes(frames)) if frames else 0
+            size = w.getsampwidth() * w.getnchannels()
+    except (wave.Error, EOFError) as exc:
+        raise ValueError(f"{name} is not a readable WAV file ({exc})") from None
+    if frames == 0 or got != frames * size:
+        raise ValueError(f"{name} holds {got} bytes of sound, not the {frames * size} its header gives")
 
 
 def _check_stl(name: str, data: bytes) -> None:

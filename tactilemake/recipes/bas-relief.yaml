@@ -36,3 +36,7 @@ stages:
     format: png
     params:
       preview_px: 2000           # long side of the shaded picture
+  - stage: description-parts
+    format: md
+    params:
+      speak: true              # also description.wav, by espeak-ng when it is on PATH

@@ -44,3 +44,7 @@ stages:
     format: linuxcnc           # or grbl
     params:
       preview_px: 2000         # long side of carve.png
+  - stage: description
+    format: md
+    params:
+      speak: true              # also description.wav, by espeak-ng when it is on PATH

@@ -73,3 +73,7 @@ stages:
     format: json
     params:
       layer_mm: 1.0            # sheet thickness = height of one layer
+  - stage: description
+    format: md
+    params:
+      speak: true              # also description.wav, by espeak-ng when it is on PATH

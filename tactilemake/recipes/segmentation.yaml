@@ -18,3 +18,7 @@ stages:
     format: png
     params:
       overlay_px: 1600         # long side of segments.png
+  - stage: description-areas
+    format: md
+    params:
+      speak: true              # also description.wav, by espeak-ng when it is on PATH

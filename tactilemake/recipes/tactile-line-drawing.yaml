@@ -23,3 +23,7 @@ stages:
     format: svg+pdf
     params:
       preview_px: 1200
+  - stage: description-parts
+    format: md
+    params:
+      speak: true              # also description.wav, by espeak-ng when it is on PATH

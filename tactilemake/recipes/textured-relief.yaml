@@ -32,3 +32,7 @@ stages:
     format: png
     params:
       preview_px: 2000         # long side of the shaded preview
+  - stage: description
+    format: md
+    params:
+      speak: true              # also description.wav, by espeak-ng when it is on PATH

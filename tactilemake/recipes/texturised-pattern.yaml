@@ -59,3 +59,7 @@ stages:
     format: png
     params:
       preview_px: 2000         # long side of the shaded preview
+  - stage: description-areas
+    format: md
+    params:
+      speak: true              # also description.wav, by espeak-ng when it is on PATH

@@ -48,6 +48,9 @@ MODULES = (
     "tactilemake.tasks.line_drawing",
     "tactilemake.tasks.drawing_paper",
     "tactilemake.tasks.bana_views",
+    "tactilemake.tasks.description",
+    "tactilemake.tasks.description_areas",
+    "tactilemake.tasks.description_parts",
 )
 ENTRY_POINTS = "tactilemake.stages"
 

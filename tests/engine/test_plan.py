@@ -41,6 +41,7 @@ def test_one_output_is_one_task_per_recipe_stage_upstream_first(project):
         "t:nest": ("t:layers",),
         "t:sheets": ("t:layers", "t:nest"),
         "t:manifest": ("t:layers", "t:heights", "t:nest"),
+        "t:description": ("t:areas", "t:heights"),
     }
 
 
@@ -62,6 +63,7 @@ def test_targets_live_under_out(project):
         "t:guide": ["out/t/layered-depth-diagram/guide/", "out/t/layered-depth-diagram/guide.pdf"],
         "t:preview": ["out/t/layered-depth-diagram/preview.png"],
         "t:manifest": ["out/t/layered-depth-diagram/manifest.json"],
+        "t:description": ["out/t/layered-depth-diagram/description.md"],
     }
 
 
@@ -124,11 +126,15 @@ def test_a_task_reads_the_spec_files_and_its_artifacts_each_with_the_receipt_tha
         ("  bg: [5, 5]", "  bg: {seed: [5, 5], min_layer: 1}", ["t:heights"]),
         ("  bg: [5, 5]", "  bg: [6, 5]", ["t:areas"]),
         ("pixel_mm: 0.5", "pixel_mm: 0.25", ["t:areas"]),
-        ("title: Test", "title: Other", ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest"]),
+        (
+            "title: Test",
+            "title: Other",
+            ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest", "t:description"],
+        ),
         (
             "title: Test",
             "title: Test\nartist: Anon",
-            ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest"],
+            ["t:sheets", "t:layer-svgs", "t:guide", "t:preview", "t:manifest", "t:description"],
         ),
         (
             # The sheet thickness sets the layers stage's default smallest feature too.

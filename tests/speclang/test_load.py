@@ -79,6 +79,7 @@ def test_outputs_take_the_recipe_values(project):
         "guide": {"page_width_mm": 297.0, "page_height_mm": 210.0, "templates": False},
         "preview": {"preview_px": 2000},
         "manifest": {"layer_mm": 1.0},
+        "description": {"speak": True, "words_per_minute": 160, "voice": None},
     }
 
 
