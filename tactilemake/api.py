@@ -194,9 +194,13 @@ def build(
             _check_taken(elsewhere, report, stream or sys.stdout)
         for spec in specs:  # folders whose files an earlier build wrote and this one took back
             receipts.remove_empty_dirs(out_paths.spec_dir(project, spec.name))
+        from tactilemake.engine.site import index_path, write_site
+
+        write_site(project, specs, report)  # out/index.html, the build report (docs/report.md)
         if report.ok and not names:
-            # doit's own state too: if it is damaged or reset, the next build goes through doit.
-            after = [str(out_paths.state_file(project))]
+            # doit's own state and the report page too: if either is damaged or gone, the next
+            # build goes through doit (and writes the page again).
+            after = [str(out_paths.state_file(project)), str(index_path(project))]
             said = [(r.task, r.level, r.file, r.text) for r in report.remarks if r.level == "warning"]
             stamp.record(project, paths, before, after, written_files(tasks), [t.name for t in tasks], said)
     return report
@@ -304,6 +308,17 @@ def validate(project: Path, targets: list[str] | tuple[str, ...] = ()) -> tuple[
     if errors:
         raise SpecErrors(errors)
     return specs, source_remarks(project, plan(specs, recipes))
+
+
+def report(project: Path, targets: list[str] | tuple[str, ...] = ()) -> Path:
+    """Write out/index.html again from what out/ holds, building nothing; returns its path. The
+    specs (default: specs/) give the exhibits' titles and outputs."""
+    from tactilemake.engine.lock import project_lock
+    from tactilemake.engine.site import write_site
+
+    specs, _ = load(project, targets)
+    with project_lock(project):
+        return write_site(project, specs)
 
 
 def clean(project: Path, targets: list[str] | tuple[str, ...] = ()) -> tuple[list[Path], list[Path]]:

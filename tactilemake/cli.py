@@ -110,6 +110,7 @@ def _parser(raising: bool = False) -> argparse.ArgumentParser:
     )
     targets(sub.add_parser("list", help="list specs and their outputs"))
     targets(sub.add_parser("graph", help="print the task graph as text"), tasks=True)
+    targets(sub.add_parser("report", help="write the build report out/index.html again; build nothing"))
     c = sub.add_parser("clean", help="delete what specs built (out/<spec>/)")
     targets(c)
     c.add_argument("--all", action="store_true", help="clean every spec in specs/ without asking")
@@ -281,6 +282,14 @@ def cmd_cache(args, project: Path) -> int:
     return 0
 
 
+def cmd_report(args, project: Path) -> int:
+    from tactilemake import api
+
+    path = api.report(project, args.targets)
+    print(f"wrote {path.relative_to(project) if path.is_relative_to(project) else path}")
+    return 0
+
+
 COMMANDS = {
     "verify-determinism": cmd_verify_determinism,
     "manifest": cmd_manifest,
@@ -290,6 +299,7 @@ COMMANDS = {
     "list": cmd_list,
     "graph": cmd_graph,
     "clean": cmd_clean,
+    "report": cmd_report,
 }
 
 
