@@ -13,6 +13,7 @@ from tactilemake.cli import main
 from tactilemake.io.speech import espeak_version, speak_wav
 from tactilemake.tasks.base import Job, TaskContext
 from tactilemake.tasks.description import NO_SPEECH, Params, labels_of, write
+from tests.conftest import make_project
 
 SPECS = Path(__file__).resolve().parents[1] / "specs"
 
@@ -79,9 +80,41 @@ def test_labels_top_level_wins_over_an_entry() -> None:
         areas={
             "sky": SimpleNamespace(label="Sky"),
             "sea": SimpleNamespace(label="Sea"),
-            "x": SimpleNamespace(),
+            "x": SimpleNamespace(label=None),
         },
         labels={"sea": "The sea", "boat": "Boat"},
-        source=SimpleNamespace(edges="e.svg"),
+        source=SimpleNamespace(edges="e.svg", cad=None),
     )
     assert labels_of(SimpleNamespace(model=model)) == {"boat": "Boat", "sea": "The sea", "sky": "Sky"}
+
+
+LABELLED = """\
+title: Labelled
+pixel_mm: 0.5
+source:
+  edges: edges.png
+areas:
+  bg: {seed: [5, 5], label: "Ground"}
+  right: {seed: [45, 20], label: "Right side"}
+  box: [15, 15]
+labels:
+  right: "The right"
+depth:
+  - "right > bg"
+  - "box >2 bg"
+outputs:
+  - kind: layered-depth-diagram
+    speak: false
+"""
+
+
+def test_the_spec_labels_name_the_areas(tmp_path: Path) -> None:
+    project = make_project(tmp_path / "proj", LABELLED)
+    assert main(["-C", str(project.root), "build", "t:description"]) == 0
+    text = (project.output / "description.md").read_text(encoding="utf-8")
+    assert (
+        "1. In front (layer 2): box.\n2. Then (layer 1): The right.\n3. At the back (layer 0): Ground.\n"
+        in text
+    )
+    assert text.endswith("The labels the spec gives, as they read on the exhibit:\n\n- Ground\n- The right\n")
+    assert not (project.output / "description.wav").exists()  # speak: false

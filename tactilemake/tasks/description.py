@@ -38,25 +38,11 @@ class Params(StageParams):
 
 
 def labels_of(spec: Any) -> dict[str, str]:
-    """Area or part name -> label text, from the spec: an entry's own ``label:``, then the
-    top-level ``labels:``, which wins (docs/spec.md)."""
-    m = spec.model
-    found: dict[str, str] = {}
-    entries: list[Any] = []
-    if getattr(m, "areas", None):
-        entries.append(m.areas)
-    cad = getattr(getattr(m, "source", None), "cad", None)
-    if isinstance(cad, dict):
-        entries.append(cad)
-    for table in entries:
-        for name, entry in table.items():
-            text = getattr(entry, "label", None)
-            if isinstance(text, str) and text:
-                found[name] = text
-    for name, text in (getattr(m, "labels", None) or {}).items():
-        if isinstance(text, str) and text:
-            found[name] = text
-    return dict(sorted(found.items()))
+    """Area or part name -> label text, as the ``labels`` stage reads them from the spec (an
+    entry's own ``label:``, the top-level ``labels:`` winning; docs/labels.md)."""
+    from tactilemake.tasks.labels import sources
+
+    return {name: text for name, (text, _) in sources(spec).items()}
 
 
 def values(spec: Any) -> dict[str, Any]:
