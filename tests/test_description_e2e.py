@@ -44,7 +44,7 @@ def test_madonna_sky_at_the_back_children_in_front(madonna: Path) -> None:
 def test_madonna_is_spoken(madonna: Path) -> None:
     with wave.open(str(madonna / "description.wav")) as w:
         seconds = w.getnframes() / w.getframerate()
-    assert 60 < seconds < 400  # about 330 words at 160 a minute
+    assert 100 < seconds < 250  # about 420 words at 160 a minute: 160 s
 
 
 @pytest.mark.skipif(espeak_version() is None, reason="espeak-ng is not installed")
