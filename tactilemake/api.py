@@ -313,11 +313,13 @@ def validate(project: Path, targets: list[str] | tuple[str, ...] = ()) -> tuple[
 def report(project: Path, targets: list[str] | tuple[str, ...] = ()) -> Path:
     """Write out/index.html again from what out/ holds, building nothing; returns its path. The
     specs (default: specs/) give the exhibits' titles and outputs."""
+    from tactilemake.engine import paths, receipts
     from tactilemake.engine.lock import project_lock
     from tactilemake.engine.site import write_site
 
     specs, _ = load(project, targets)
     with project_lock(project):
+        receipts.check_no_links(project, [paths.out_root(project)])  # as a build refuses a linked out/
         return write_site(project, specs)
 
 

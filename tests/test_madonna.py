@@ -159,7 +159,7 @@ def test_pieces_stacked_from_their_outlines_give_back_the_relief(built):
 def test_second_build_is_built_0(built, cli):
     result = cli("-C", str(built), "build", "specs/madonna.yaml")
     assert result.code == 0
-    assert result.out.splitlines()[-1] == "built 0, up to date 16, failed 0"
+    assert result.out.splitlines()[-1] == "built 0, up to date 19, failed 0"
 
 
 def test_every_piece_carries_its_number_clear_of_every_cut(built):

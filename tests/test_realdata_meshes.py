@@ -144,7 +144,8 @@ def test_bas_relief_of_a_real_multi_part_model(built):
     out = built / "out" / "sheen" / "bas-relief"
     report = json.loads((out / "mesh.json").read_text())
     assert report["manifold"] is True
-    assert {p.name for p in out.iterdir()} == {"relief.stl", "relief.3mf", "mesh.json", "shaded.png"}
+    names = {p.name for p in out.iterdir()} - {"description.wav"}  # where espeak-ng is installed
+    assert names == {"relief.stl", "relief.3mf", "mesh.json", "shaded.png", "description.md"}
 
 
 @pytest.mark.slow

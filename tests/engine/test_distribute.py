@@ -65,8 +65,8 @@ def test_dask_builds_the_exhibits_and_this_machine_takes_them_from_the_cache(clu
     root = museum(tmp_path / "ci-1", cache)
     statuses, said = build(root, executor="dask", address=cluster, jobs=2)
     assert exhibit_lines(said) == [
-        "exhibit specs/t.yaml: built 10, up to date 0, failed 0",
-        "exhibit specs/u.yaml: built 10, up to date 0, failed 0",
+        "exhibit specs/t.yaml: built 11, up to date 0, failed 0",
+        "exhibit specs/u.yaml: built 11, up to date 0, failed 0",
     ]
     # Nothing ran here: a build that bypassed the cache would show "run" for every task.
     assert statuses == dict.fromkeys(BOTH, "cached")
@@ -74,8 +74,8 @@ def test_dask_builds_the_exhibits_and_this_machine_takes_them_from_the_cache(clu
     again = museum(tmp_path / "ci-2", cache)
     statuses, said = build(again, executor="dask", address=cluster, jobs=2)
     assert exhibit_lines(said) == [
-        "exhibit specs/t.yaml: built 0, from cache 10, up to date 0, failed 0",
-        "exhibit specs/u.yaml: built 0, from cache 10, up to date 0, failed 0",
+        "exhibit specs/t.yaml: built 0, from cache 11, up to date 0, failed 0",
+        "exhibit specs/u.yaml: built 0, from cache 11, up to date 0, failed 0",
     ]
     assert statuses == dict.fromkeys(BOTH, "cached")
     # and the bytes are those of a plain local build (the session's build of the tiny project)
@@ -87,7 +87,7 @@ def test_the_local_pool_runs_the_same_loop(tmp_path):
     root = make_project(tmp_path / "p").root
     configure(root, tmp_path / "cache")
     statuses, said = build(root, executor="local", jobs=2)
-    assert exhibit_lines(said) == ["exhibit specs/t.yaml: built 10, up to date 0, failed 0"]
+    assert exhibit_lines(said) == ["exhibit specs/t.yaml: built 11, up to date 0, failed 0"]
     assert statuses == dict.fromkeys(TASKS, "cached")
 
 
