@@ -134,7 +134,14 @@ def test_same_spec_gives_the_same_bytes(tmp_path, cli):
         project_with(tmp_path / side, "lamp", ("tactile-line-drawing",))
         assert cli("-C", str(tmp_path / side), "build").code == 0
     a, b = (tree_bytes(tmp_path / s / "out" / "lamp" / "tactile-line-drawing") for s in ("a", "b"))
-    assert a == b and set(a) == {"drawing.svg", "drawing.pdf", "preview.png", "manifest.json"}
+    assert a == b  # description.wav too, where espeak-ng is installed
+    assert set(a) - {"description.wav"} == {
+        "drawing.svg",
+        "drawing.pdf",
+        "preview.png",
+        "manifest.json",
+        "description.md",
+    }
 
 
 def test_part_order_names_parts_of_the_scene(tmp_path, cli):
