@@ -128,7 +128,7 @@ def test_chair_and_table_meet_the_goals(tmp_path, cli):
     # The chair's touching parts differ in texture: the seat and each leg.
     textures = manifest(tmp_path, "chair", "bana-views")["textures"]
     assert all(textures[leg] != textures["seat"] for leg in chair["parts"] if leg.startswith("leg"))
-    assert cli("-C", str(tmp_path), "build").out.endswith("built 0, up to date 16, failed 0\n")
+    assert cli("-C", str(tmp_path), "build").out.endswith("built 0, up to date 18, failed 0\n")
 
 
 @pytest.mark.slow
@@ -137,7 +137,8 @@ def test_same_spec_gives_the_same_bytes(tmp_path, cli):
         project_with(tmp_path / side, "lamp", ("tactile-line-drawing",))
         assert cli("-C", str(tmp_path / side), "build").code == 0
     a, b = (tree_bytes(tmp_path / s / "out" / "lamp" / "tactile-line-drawing") for s in ("a", "b"))
-    assert a == b and set(a) == {
+    assert a == b  # description.wav too, where espeak-ng is installed
+    assert set(a) - {"description.wav"} == {
         "drawing.svg",
         "drawing.pdf",
         "preview.png",
@@ -145,6 +146,7 @@ def test_same_spec_gives_the_same_bytes(tmp_path, cli):
         "drc-paper.json",
         "drc-paper.png",
         "key.svg",  # the lamp's pole and bulb are keyed
+        "description.md",
     }
 
 

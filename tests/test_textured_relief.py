@@ -24,6 +24,7 @@ TASKS = [
     "t:key-plate",
     "t:shade",
     "t:drc-relief",
+    "t:description",
 ]
 
 
@@ -46,9 +47,10 @@ def test_build_writes_a_watertight_relief(cli, textured):
     assert result.code == 0, result.err
     assert list(result.statuses()) == TASKS
     out = textured.root / "out" / "t" / "textured-relief"
-    assert sorted(p.name for p in out.iterdir()) == [
-        "drc-relief.json", "drc-relief.png", "key-plate.3mf", "key-plate.stl", "mesh.json", "relief.3mf",
-        "relief.stl", "shaded.png",
+    names = sorted(p.name for p in out.iterdir() if p.name != "description.wav")  # where espeak-ng is
+    assert names == [
+        "description.md", "drc-relief.json", "drc-relief.png", "key-plate.3mf", "key-plate.stl", "mesh.json",
+        "relief.3mf", "relief.stl", "shaded.png",
     ]  # fmt: skip
     assert json.loads((out / "drc-relief.json").read_text())["passed"] is True
     mesh = json.loads((out / "mesh.json").read_text())

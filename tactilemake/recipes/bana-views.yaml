@@ -31,3 +31,7 @@ stages:
       min_label_clearance_mm: 3.0  # braille at least 3 mm from any line
       min_feature_mm: 3.0        # a separate raised shape at least 3 mm across
       min_margin_mm: 10.0        # raised shapes and dots inside the page's margins
+  - stage: description-parts
+    format: md
+    params:
+      speak: true              # also description.wav, by espeak-ng when it is on PATH

@@ -63,3 +63,7 @@ stages:
       concave_height_mm: 0.25    # material left beyond the smallest ball's fillet (warning)
       concave_area_mm2: 1.0      # ... over at least this area
       max_scallop_mm: 0.05       # cusp between finishing raster lines (warning)
+  - stage: description
+    format: md
+    params:
+      speak: true              # also description.wav, by espeak-ng when it is on PATH

@@ -58,3 +58,7 @@ stages:
       bed_x_mm: 600              # the mill's bed (for milling or casting); larger: a warning
       bed_y_mm: 400
       bed_z_mm: 100
+  - stage: description
+    format: md
+    params:
+      speak: true              # also description.wav, by espeak-ng when it is on PATH

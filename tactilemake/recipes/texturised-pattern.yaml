@@ -99,3 +99,7 @@ stages:
       bed_x_mm: 250              # the printer's bed; a larger solid is a warning
       bed_y_mm: 210
       bed_z_mm: 210
+  - stage: description-areas
+    format: md
+    params:
+      speak: true              # also description.wav, by espeak-ng when it is on PATH

@@ -60,6 +60,9 @@ MODULES = (
     "tactilemake.tasks.braille_relief",
     "tactilemake.tasks.braille_relief_parts",
     "tactilemake.tasks.key_plate",
+    "tactilemake.tasks.description",
+    "tactilemake.tasks.description_areas",
+    "tactilemake.tasks.description_parts",
 )
 ENTRY_POINTS = "tactilemake.stages"
 

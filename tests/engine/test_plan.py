@@ -45,6 +45,7 @@ def test_one_output_is_one_task_per_recipe_stage_upstream_first(project):
         "t:label-tags": ("t:layers", "t:areas", "t:labels"),
         "t:tag-files": ("t:label-tags",),
         "t:drc-laser": ("t:layers", "t:nest", "t:label-tags"),
+        "t:description": ("t:areas", "t:heights"),
     }
 
 
@@ -73,6 +74,7 @@ def test_targets_live_under_out(project):
             "out/t/layered-depth-diagram/drc-laser.json",
             "out/t/layered-depth-diagram/drc-laser.png",
         ],
+        "t:description": ["out/t/layered-depth-diagram/description.md"],
     }
 
 
@@ -138,12 +140,12 @@ def test_a_task_reads_the_spec_files_and_its_artifacts_each_with_the_receipt_tha
         (
             "title: Test",
             "title: Other",
-            ["t:sheets", "t:layer-svgs", "t:guide", "t:tag-files", "t:drc-laser", "t:preview", "t:manifest"],
+            WRITERS,
         ),
         (
             "title: Test",
             "title: Test\nartist: Anon",
-            ["t:sheets", "t:layer-svgs", "t:guide", "t:tag-files", "t:drc-laser", "t:preview", "t:manifest"],
+            WRITERS,
         ),
         (
             # The sheet thickness sets the layers stage's default smallest feature too.
