@@ -132,7 +132,8 @@ def place_labels(
     max_cells: int = 20,
     frame_mm: tuple[float, float, float, float] | None = None,
 ) -> tuple[Placed, ...]:
-    """Place the braille of ``labels`` (those whose name is in ``names``) on the grid of
+    """Place the braille of ``labels`` (those whose name is in ``names`` and whose area has a
+    sample on the grid; the caller sends the others to its key page) on the grid of
     ``regions`` (0: no area), keeping ``clearance_mm`` from whatever ``blocked`` marks, from the
     edge of the area and from each other. ``frame_mm`` (x0, y0, x1, y1) bounds where a key
     outside its area may go (default: the whole grid). See the module docstring."""
@@ -141,7 +142,9 @@ def place_labels(
     regions = np.asarray(regions)
     taken = np.zeros(regions.shape, bool) if blocked is None else np.array(blocked, dtype=bool)
     ids = {name: rid for rid, name in names.items()}
-    todo = [lb for lb in labels if lb.name in ids and lb.braille]
+    present = set(np.unique(regions).tolist())
+    # a label whose area has no sample on this grid (a part the view does not see) is not placed
+    todo = [lb for lb in labels if lb.name in ids and ids[lb.name] in present and lb.braille]
     sizes = ndimage.sum_labels(np.ones(regions.shape), regions, [ids[lb.name] for lb in todo]) if todo else []
     order = sorted(range(len(todo)), key=lambda i: (-float(sizes[i]), todo[i].name))
     pad = int(np.ceil(clearance_mm / mm_per_px)) + 2

@@ -75,3 +75,9 @@ def test_a_label_with_nowhere_to_go_is_on_the_key_page_only():
     regions[5:15, 5:15] = 1
     placed = place_labels(regions, {1: "dot"}, [LabelText("dot", "Dot", translate("Dot"))], 0.2)
     assert [(p.key, p.braille, p.drawn) for p in placed] == [("a", (), False)]
+
+
+def test_a_label_whose_area_has_no_sample_is_left_to_the_caller():
+    regions = np.ones((40, 40), np.int32)
+    bulb = LabelText("hidden", "Bulb", translate("Bulb"))
+    assert place_labels(regions, {1: "wall", 2: "hidden"}, [bulb], 0.2) == ()
