@@ -24,10 +24,13 @@ def test_the_build_writes_the_page(built) -> None:
     ]
     assert o.imgs and all(img.get("alt") for img in o.imgs)
     # The preview's alt text is what its writer says it shows, in the PNG.
-    assert o.imgs[0]["alt"] == (
+    alts = {img["src"].rsplit("/", 1)[-1]: img["alt"] for img in o.imgs}
+    assert alts["preview.png"] == (
         "Test, layered-depth-diagram: height map of the layered depth diagram, one grey level per layer "
         "(lighter is nearer)"
     )
+    drc = "Test, layered-depth-diagram: design-rule check (laser): 0 errors, 0 warnings"
+    assert alts["drc-laser.png"] == drc
     out = built.root / "out"
     files = [unquote(h) for h in o.links if not h.startswith("#")]
     assert "t/layered-depth-diagram/manifest.json" in files
