@@ -22,7 +22,7 @@ areas:
   sky: {seed: [999, 375], label: "Sky"}
   cloud_left: [522, 136]
   cloud_right: [1075, 173]
-  town: {seed: [1095, 657], label: "Town"}
+  town: [1095, 657]  # no label: on the laser diagram its key tag finds no room on its piece
   hills_far_left: {seed: [108, 700], label: "Distant hills"}
   hills_far_right: [1399, 700]
   tree_left_trunk: [233, 821]

@@ -31,12 +31,12 @@ def test_madonna_sky_at_the_back_children_in_front(madonna: Path) -> None:
     text = (madonna / "description.md").read_text(encoding="utf-8")
     assert text.startswith("# Madonna of the Meadow (tactile study)\n\n- Artist: after Raphael")
     order = text.split("## Front to back\n\n")[1].split("\n\n")[1].splitlines()
-    assert order[-1] == "9. At the back (layer 0): sky."
+    assert order[-1] == "9. At the back (layer 0): Sky."  # a labelled area is named by its label
     front = " ".join(order[:3])  # the three nearest layers
-    for part in ("john head", "john body", "john leg", "christ head", "christ body", "christ arm"):
+    for part in ("john head", "St John", "john leg", "christ head", "Christ child", "christ arm"):
         assert part in front, part
-    assert "sky" not in front
-    assert "- Upper centre: sky, mary veil" in text  # the largest area of a place first
+    assert "Sky" not in front
+    assert "- Upper centre: Sky, Veil" in text  # the largest area of a place first
 
 
 @pytest.mark.slow

@@ -54,8 +54,9 @@ def test_print_only_labels_carry_no_braille(project):
 
 def test_a_label_naming_no_area_is_a_spec_error(project):
     project.edit("outputs:\n", "labels:\n  boxx: Box\noutputs:\n")
-    problem = ("labels.boxx", "labels.boxx", "names no area; the areas are bg, box, right")
-    assert labels.check(load(project)) == [problem]
+    with pytest.raises(SpecError) as info:
+        load(project)
+    assert str(info.value) == "specs/t.yaml:13: labels.boxx: names no area; the areas are bg, box, right"
 
 
 def test_a_language_tag_is_checked_at_load(project):

@@ -28,7 +28,7 @@ def built(tmp_path_factory) -> Path:
     return root
 
 
-@pytest.mark.parametrize(("spec", "inline", "keyed"), [("landscape", 8, 5), ("madonna", 5, 4)])
+@pytest.mark.parametrize(("spec", "inline", "keyed"), [("landscape", 8, 5), ("madonna", 10, 7)])
 def test_inline_and_keyed_counts_and_the_check(built, spec, inline, keyed):
     tags = json.loads((built / "out" / spec / ".build" / "label-tags" / "tags.json").read_text())
     assert sum(1 for t in tags["tags"] if not t["key"]) == inline

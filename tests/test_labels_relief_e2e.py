@@ -46,9 +46,11 @@ def counts(surface: LabelledSurface) -> tuple[int, int, int]:
 
 def test_label_counts_inline_keyed_and_plate_only(built):
     madonna = LabelledSurface.load(build(built, "madonna", "braille-relief"))
-    assert counts(madonna) == (8, 8, 0)
+    assert counts(madonna) == (10, 7, 0)
     assert [label.name for label in madonna.labels if label.where == "inline"] == [
+        "hills_near_right",
         "john_body",
+        "mary_cloak",
         "mary_dress",
         "mary_lap",
         "meadow",
@@ -57,7 +59,7 @@ def test_label_counts_inline_keyed_and_plate_only(built):
         "tree_left_crown",
         "tree_right_crown",
     ]
-    assert counts(LabelledSurface.load(build(built, "madonna", "braille-relief@cnc-relief"))) == (0, 0, 16)
+    assert counts(LabelledSurface.load(build(built, "madonna", "braille-relief@cnc-relief"))) == (0, 0, 17)
     outline = LabelledSurface.load(build(built, "stilllife", "braille-relief"))
     assert counts(outline) == (4, 5, 0)
     pattern = LabelledSurface.load(build(built, "stilllife", "braille-relief@texturised-pattern"))
@@ -125,4 +127,4 @@ def test_the_key_plates_are_watertight_and_the_mill_gets_no_dots(built):
     plain = ReliefSurface.load(build(built, "madonna", "texture"))
     assert np.array_equal(milled.z_mm, plain.z_mm)
     remarks = json.loads((built / "out" / "madonna" / ".build" / "remarks.json").read_text())
-    assert "16 labels on the key plate only: this relief carries no dots (dots: false)" in json.dumps(remarks)
+    assert "17 labels on the key plate only: this relief carries no dots (dots: false)" in json.dumps(remarks)

@@ -128,7 +128,7 @@ def test_chair_and_table_meet_the_goals(tmp_path, cli):
     # The chair's touching parts differ in texture: the seat and each leg.
     textures = manifest(tmp_path, "chair", "bana-views")["textures"]
     assert all(textures[leg] != textures["seat"] for leg in chair["parts"] if leg.startswith("leg"))
-    assert cli("-C", str(tmp_path), "build").out.endswith("built 0, up to date 18, failed 0\n")
+    assert cli("-C", str(tmp_path), "build").out.endswith("built 0, up to date 20, failed 0\n")
 
 
 @pytest.mark.slow

@@ -83,8 +83,10 @@ def built(tmp_path_factory):
     depth = "".join(f'  - "{d}"\n' for d in DEPTH)
     (root / "specs" / "t.yaml").write_text(
         f"title: Two statues (BSDS500 24077)\npixel_mm: {PIXEL_MM}\nsource:\n  edges: {EDGES.name}\n"
-        # Every feature kept (min_feature_mm: 0): the layers must be exactly the level sets.
-        f"areas:\n{areas}depth:\n{depth}outputs:\n  - kind: layered-depth-diagram\n    min_feature_mm: 0\n"
+        # Every feature kept (layers.min_feature_mm: 0): the layers must be exactly the level sets,
+        # so the design-rule check of the smallest feature is off (it would rightly fail them).
+        f"areas:\n{areas}depth:\n{depth}outputs:\n  - kind: layered-depth-diagram\n"
+        '    layers.min_feature_mm: 0\n    drc-laser.min_feature: "off"\n'
     )
     from tactilemake.cli import main
 

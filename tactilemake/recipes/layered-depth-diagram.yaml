@@ -7,7 +7,7 @@ description: Laser-cut layers glued into a tactile depth diagram
 sources: [edges, image]
 # One name a spec can override that sets the parameter of several stages.
 aliases:
-  cut_stroke_mm: [sheets.cut_stroke_mm, layer-svgs.cut_stroke_mm]
+  cut_stroke_mm: [sheets.cut_stroke_mm, layer-svgs.cut_stroke_mm, tag-files.cut_stroke_mm]
   engrave_stroke_mm: [sheets.engrave_stroke_mm, layer-svgs.engrave_stroke_mm]
   layer_mm: [layers.layer_mm, manifest.layer_mm]
   spacing_mm: [nest.spacing_mm, drc-laser.spacing_mm]

@@ -79,6 +79,38 @@ def test_outputs_take_the_recipe_values(project):
         "guide": {"page_width_mm": 297.0, "page_height_mm": 210.0, "templates": False},
         "preview": {"preview_px": 2000},
         "manifest": {"layer_mm": 1.0},
+        "labels": {"show": "both", "table": None},
+        "label-tags": {
+            "clearance_mm": 3.0,
+            "pad_mm": 2.0,
+            "corner_mm": 1.5,
+            "plate_mm": 1.5,
+            "max_cells": 16,
+        },
+        "tag-files": {"cut_stroke_mm": 0.01, "pixel_mm": 0.1, "gap_mm": 4.0},
+        "drc-laser": {
+            "min_feature_mm": 1.5,
+            "min_feature": "error",
+            "min_piece_mm2": 4.0,
+            "min_piece_width_mm": 1.5,
+            "min_piece": "warning",
+            "engrave_margin_mm": 0.3,
+            "engrave_stroke_mm": 0.2,
+            "engraving_inside": "error",
+            "spacing_mm": 2.0,
+            "kerf_gap": "error",
+            "dot_base_min_mm": 1.44,
+            "dot_base_max_mm": 1.6,
+            "dot_pitch_min_mm": 2.34,
+            "dot_pitch_max_mm": 2.54,
+            "cell_pitch_min_mm": 6.0,
+            "cell_pitch_max_mm": 6.4,
+            "line_pitch_min_mm": 10.0,
+            "line_pitch_max_mm": 10.2,
+            "dot_edge_mm": 1.0,
+            "tag_dots": "error",
+            "overlay_px": 1600,
+        },
         "description": {"speak": True, "words_per_minute": 160, "voice": None},
     }
 
@@ -120,7 +152,8 @@ def test_an_ambiguous_bare_name_lists_the_stages_it_could_mean(project):
     )
     assert str(problems(project)) == (
         "specs/t.yaml:14: outputs[0].cut_stroke_mm: 'cut_stroke_mm' is a parameter of several stages "
-        "(sheets, layer-svgs); write sheets.cut_stroke_mm or layer-svgs.cut_stroke_mm"
+        "(sheets, layer-svgs, tag-files); write sheets.cut_stroke_mm or layer-svgs.cut_stroke_mm or "
+        "tag-files.cut_stroke_mm"
     )
 
 
