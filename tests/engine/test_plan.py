@@ -157,7 +157,7 @@ def test_a_task_reads_the_spec_files_and_its_artifacts_each_with_the_receipt_tha
         (
             "kind: layered-depth-diagram",
             "kind: layered-depth-diagram\n    cut_stroke_mm: 0.1",
-            ["t:sheets", "t:layer-svgs"],
+            ["t:sheets", "t:layer-svgs", "t:tag-files"],  # the alias sets every hairline the laser cuts
         ),
         (
             "kind: layered-depth-diagram",
